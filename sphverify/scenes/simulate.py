@@ -8,8 +8,8 @@ import numpy as np
 
 from .._validate import finite, positive
 from ..errors import DivergedError, InputError
-from ..solver._step_jit import run
 from ..solver.discrete import Channel
+from ..solver.state import SOLVERS, ParticleState, RowState
 from ..solver.result import SimulationResult
 from ..solver.stability import bulk_laplacian_of_quadratic, stability_bound
 from . import SCENES
@@ -25,8 +25,17 @@ TAU_MAX = 5.0
 TAU_REST_MIN = 0.5
 
 
+def _choose_solver(solver, scene):
+    """``solver`` with ``auto`` resolved: rows when the scene's physics is row-reducible."""
+    if solver != "auto":
+        return solver
+    physics = getattr(scene, "physics", None)
+    return "rows" if physics is None or physics.row_reducible else "particles"
+
+
 def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,
-             dt_factor=0.125, *, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX):
+             dt_factor=0.125, *, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX,
+             solver="auto", perturbation=0.0):
     r"""Run the x-periodic channel flow of `scene` with the discrete SPH viscous term.
 
     Pressure terms removed, v = 0, density 1 (the paper's setting): for each
@@ -69,6 +78,17 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
         Times (<= the end time) at which to store the row-mean profile.
     tau_max : float
         Safety net of the criterion runs, in units of B^2/nu.
+    solver : {"auto", "particles", "rows"}
+        ``particles`` advances every fluid particle (``_step_jit``); ``rows``
+        one velocity and one x-offset per lattice row (``_rows_jit``), exact
+        for these shear flows (v = 0, no pressure: rows translate rigidly) and
+        about two orders of magnitude faster; ``auto`` takes ``rows`` when the
+        scene's physics allows it. The stability check is the particle one in
+        every case (the row model cannot see modes that vary along x).
+    perturbation : float
+        Amplitude of a checkerboard :math:`(-1)^{i+j}` added to the initial
+        velocity of particle (i, j) (``rows``: :math:`(-1)^j`), to seed the
+        unstable modes in stability studies.
 
     Returns
     -------
@@ -109,6 +129,9 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     sc = SCENES.resolve(scene, "scene")
     if start not in STARTS:
         raise InputError(f"unknown start {start!r}; valid: {', '.join(STARTS)}")
+    if solver not in SOLVERS:
+        raise InputError(f"unknown solver {solver!r}; valid: {', '.join(SOLVERS)}")
+    perturbation = finite("perturbation", perturbation)
     ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2)
     C = positive("dt_factor", dt_factor)
     tau_max = positive("tau_max", tau_max)
@@ -127,10 +150,9 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     if saves.size and (saves[0] < 0 or (t_end is not None and saves[-1] > t_end * (1 + 1e-12))):
         raise InputError("`save_times` must lie in [0, t_end]")
 
-    x, y, row = lat.fluid()
-    u = sc.steady(y) if start == "steady" else np.zeros(y.size)
-    u = np.ascontiguousarray(u, dtype=float)
-    ffp_x = ch.ffp[0].copy()
+    u_rows = sc.steady(lat.y_rows) if start == "steady" else np.zeros(lat.ny)
+    state_cls = ParticleState if _choose_solver(solver, sc) == "particles" else RowState
+    state = state_cls(ch, u_rows, perturbation)
     e0 = sc.kinetic_energy_exact()
 
     # the plan: segments (steps, tol); tol = 0 runs a fixed number of steps
@@ -148,7 +170,7 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     save_steps = [int(round(s / dt)) for s in saves]
 
     energy = np.empty(n_total + 1)
-    energy[0] = 0.5 * lat.volume * float(np.sum(u * u))
+    energy[0] = state.kinetic_energy()
     snaps, snap_t = [], []
     uw = (sc.U_bottom, sc.U_top)
     n_done, stopped_by = 0, "t_end" if t_end is not None else "t_max"
@@ -157,7 +179,7 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     def snapshot_until(n):
         while save_steps and save_steps[0] <= n:
             save_steps.pop(0)
-            snaps.append(np.bincount(row, weights=u, minlength=lat.ny) / lat.nx)
+            snaps.append(state.row_velocity())
             snap_t.append(n_done * dt)
 
     snapshot_until(0)
@@ -167,14 +189,12 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
             chunk = remaining
             if save_steps:
                 chunk = min(chunk, max(save_steps[0] - n_done, 1))
-            done, bad_step, bad, stopped = run(x, y, u, ffp_x, ch.ffp[1], ch.ffp[2], ch.geom, ch.consts,
-                                               uw[0], uw[1], sc.nu, sc.G, dt, chunk, e0, tol, sc.nc,
-                                               energy, n_done)
+            done, bad_step, bad, stopped = state.advance(chunk, uw, sc.nu, sc.G, dt, e0, tol, sc.nc,
+                                                         energy, n_done)
             if bad_step >= 0:
                 n = n_done + bad_step
-                raise DivergedError(
-                    f"run diverged at step {n} (t = {n * dt:.6g}): fluid particle {bad} at "
-                    f"(x, y) = ({x[bad]:.6g}, {y[bad]:.6g}) got a non-finite velocity")
+                raise DivergedError(f"run diverged at step {n} (t = {n * dt:.6g}): "
+                                    f"{state.describe(bad)} got a non-finite velocity")
             n_done += done
             remaining -= done
             snapshot_until(n_done)
@@ -186,18 +206,16 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     wall_time = time.perf_counter() - clock
 
     t_final = n_done * dt
-    _, flux = ch.laplacian(x, u, uw[0], uw[1], ffp_x)
+    flux = state.wall_flux(uw)
     shear = (-sc.nu * flux[0] / sc.L, sc.nu * flux[1] / sc.L)
     if start == "steady":
         u_exact, shear_exact = sc.steady(lat.y_rows), sc.wall_shear_exact()
     else:
         u_exact, shear_exact = sc.velocity(lat.y_rows, t_final), sc.wall_shear(t_final)
-    rows_u = np.bincount(row, weights=u, minlength=lat.ny) / lat.nx
-    spread = float(np.max(np.maximum.reduceat(u, np.arange(0, u.size, lat.nx))
-                          - np.minimum.reduceat(u, np.arange(0, u.size, lat.nx))))
+    rows_u, spread = state.row_velocity(), state.row_spread()
     return SimulationResult(
         scene=sc.id, wall=ch.wall.id, operator=ch.operator.id, kernel=ch.kernel.id, h=lat.h, dx=lat.dx,
-        eta2=ch.eta2, times=np.arange(n_done + 1) * dt, kinetic_energy=energy[:n_done + 1].copy(),
+        eta2=ch.eta2, solver=state.solver, times=np.arange(n_done + 1) * dt, kinetic_energy=energy[:n_done + 1].copy(),
         kinetic_energy_exact=e0, kinetic_energy_exact_lattice=sc.kinetic_energy_lattice(lat.dx),
         y=lat.y_rows, u=rows_u, u_row_spread=spread, u_exact=np.asarray(u_exact, dtype=float),
         wall_shear=shear, wall_shear_exact=tuple(float(s) for s in shear_exact), steps=n_done,

@@ -37,6 +37,8 @@ class SimulationResult:
         state: minus / plus the x-force of that wall's sources on the fluid per unit length.
     wall_shear_exact : tuple of float
         The same for the exact profile at the final time.
+    solver : str
+        Which solver ran: ``"particles"`` or ``"rows"`` (``simulate``'s ``solver``).
     steps : int
     wall_time : float
         Seconds spent in the time loop.
@@ -59,6 +61,7 @@ class SimulationResult:
     h: float
     dx: float
     eta2: float
+    solver: str
     times: np.ndarray
     kinetic_energy: np.ndarray
     kinetic_energy_exact: float

@@ -130,12 +130,13 @@ def test_poiseuille_wall_shear_from_the_ghost_force():
     assert r.wall_shear[0] - r.wall_shear[1] == pytest.approx(s.G * s.B, abs=1e-4)   # e^{-pi^2} residue
 
 
-def test_non_finite_velocity_raises_naming_step_and_particle():
+@pytest.mark.parametrize("solver, where", [("particles", r"particle \d+"), ("rows", r"lattice row \d+")])
+def test_non_finite_velocity_raises_naming_step_and_particle(solver, where):
     ch = Channel("gp-u0m", "mvt", "gaussian3", H, 0.5)
     c = 3.0 * stability_bound(ch).dt_factor_max
-    with pytest.raises(DivergedError, match=r"step \d+ .*particle \d+"):
+    with pytest.raises(DivergedError, match=r"step \d+ .*" + where):
         simulate("couette", "gp-u0m", "mvt", h=H, dt_factor=c, allow_unstable=True,
-                 t_end=2000 * c * H * H * 32)
+                 t_end=2000 * c * H * H * 32, solver=solver)
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -58,11 +58,11 @@ def test_bound_is_sharp(wall):
     b = stability_bound(Channel(wall, "mvt", "gaussian3", H, 0.5)).dt_factor_max
     steps = 800
     r = simulate("couette", wall, "mvt", h=H, dt_factor=0.97 * b, allow_unstable=True,
-                 t_end=steps * 0.97 * b * H * H * 32)
+                 t_end=steps * 0.97 * b * H * H * 32, solver="particles")
     assert np.abs(r.deviation).max() < 1e-4 and r.u_row_spread < 1e-12
     try:
         r = simulate("couette", wall, "mvt", h=H, dt_factor=1.05 * b, allow_unstable=True,
-                     t_end=steps * 1.05 * b * H * H * 32)
+                     t_end=steps * 1.05 * b * H * H * 32, solver="particles")
     except DivergedError as err:
         assert "step" in str(err) and "particle" in str(err)
     else:

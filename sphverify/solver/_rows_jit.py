@@ -1,0 +1,168 @@
+r"""Compiled row-reduced channel solver: one velocity and one x-offset per lattice row.
+
+With v = 0 and no pressure every particle of lattice row j keeps the row's
+velocity :math:`u_j` and the row translates rigidly: particle i of row j sits
+at :math:`x_{ij} = x^0_i + s_j` (mod L), :math:`x^0_i = -L/2 + (i + \tfrac12)dx`.
+Fluid particle a of row j then sees the particles of row k at the x-separations
+:math:`m\,dx + \delta_{jk}`, :math:`\delta_{jk} = (s_k - s_j) \bmod dx`, m integer
+(L >= 3 interaction radii, so each separation appears once), and
+
+.. math:: (L u)_j = cV\sum_k S(\delta_{jk}, y_j - y_k)\,(u_j - \tilde u_k), \qquad
+          S(\delta, \Delta y) = \sum_m w(m\,dx + \delta, \Delta y),
+
+with w the one pair weight (``_viscous_jit.pair_weight``) and the same open-support
+rule r^2 < r2_open as the particle solver. Ghosts and Takeda images of row k keep
+row k's offset at the mirrored height; the seen velocity is ``_walls_jit.seen_velocity``;
+FFP rows sit on the lattice shifted by their wall's displacement. The weights are
+recomputed from the current offsets at every step: exact for the sheared lattice,
+not a frozen-lattice approximation.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ..walls._jit import FFP
+from ..kernels.gaussian import Gaussian, Gaussian3
+from ..operators._jit import MVT
+from ._viscous_jit import _sum, gaussian_pair_weight, pair_weight
+from ._walls_jit import seen_velocity
+
+_G0, _G1 = Gaussian.code, Gaussian3.code
+
+
+@njit(error_model="numpy")
+def offset_sum(delta, dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf):
+    r""":math:`S(\delta, \Delta y) = \sum_m w(m\,dx + \delta, \Delta y)` over the pairs with r^2 < r2_open.
+
+    ``delta`` in [0, dx) and ``dy != 0`` (no pair at r = 0). The m range is the
+    disc's, widened by one on each side so that the r^2 test alone decides the
+    edge pairs, as in the particle solver; ``buf`` (at least ``buf.size`` =
+    2 ceil(reach/dx) + 4 long) holds the terms, so that the loop over m is a
+    vectorisable map and the sum is taken afterwards in four partial sums.
+    """
+    dy2 = dy * dy
+    if dy2 >= r2_open:
+        return 0.0
+    half = math.sqrt(r2_open - dy2)
+    m_lo = int(math.floor((-half - delta) / dx)) - 1
+    n = int(math.ceil((half - delta) / dx)) + 2 - m_lo
+    if kcode == _G0 or kcode == _G1:
+        inv_h2 = 1.0 / (h * h)
+        plain = ocode == MVT and eta2 == 0.0
+        for t in range(n):
+            dxp = (m_lo + t) * dx + delta
+            r2 = dxp * dxp + dy2
+            w = gaussian_pair_weight(ocode, dxp, r2, inv_h2, fscale, eta2, plain)
+            buf[t] = w if r2 < r2_open else 0.0
+    else:
+        for t in range(n):
+            dxp = (m_lo + t) * dx + delta
+            r2 = dxp * dxp + dy2
+            buf[t] = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2) if r2 < r2_open else 0.0
+    return _sum(buf, n)
+
+
+@njit(error_model="numpy")
+def phase(s_from, s_to, dx):
+    r""":math:`(s_{to} - s_{from}) \bmod dx` in [0, dx)."""
+    d = s_to - s_from
+    d -= dx * math.floor(d / dx)
+    return d if d < dx else 0.0
+
+
+@njit(error_model="numpy")
+def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
+                  uw_bottom, uw_top, s_wall, ffp_depth, out, flux):
+    r"""(L u)_j of every row and the per-particle wall fluxes.
+
+    ``s_wall`` = (offset of the bottom FFP rows, offset of the top FFP rows);
+    ``ffp_depth`` the depths (j + 1/2) dx of the FFP rows beyond each wall.
+    ``flux[k]`` receives :math:`\sum_j cV\sum_{\text{sources of wall }k}` (per
+    particle of the row; times nx it is the particle solver's sum over fluid particles).
+    """
+    ny = u.size
+    buf = np.empty(2 * int(math.ceil(reach / dx)) + 8)
+    flux[0] = 0.0
+    flux[1] = 0.0
+    for j in range(ny):
+        out[j] = 0.0
+    # fluid rows: S is symmetric in (j, k), so each unordered pair once
+    for j in range(ny):
+        for k in range(j + 1, ny):
+            dy = y[k] - y[j]
+            if dy * dy >= r2_open:
+                break
+            w = offset_sum(phase(s[j], s[k], dx), dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf)
+            out[j] += w * (u[j] - u[k])
+            out[k] += w * (u[k] - u[j])
+    for j in range(ny):
+        fb = 0.0
+        ft = 0.0
+        db, dt_ = y[j], B - y[j]
+        if wall_code == FFP:
+            for i in range(ffp_depth.size):
+                d = ffp_depth[i]
+                if db < reach:
+                    w = offset_sum(phase(s[j], s_wall[0], dx), db + d, dx, r2_open, kcode, ocode,
+                                   h, fscale, eta2, buf)
+                    fb += w * (u[j] - uw_bottom)
+                if dt_ < reach:
+                    w = offset_sum(phase(s[j], s_wall[1], dx), dt_ + d, dx, r2_open, kcode, ocode,
+                                   h, fscale, eta2, buf)
+                    ft += w * (u[j] - uw_top)
+        else:
+            for k in range(ny):
+                # the ghost / image of row k below y = 0 (exists when y_k < reach), above y = B likewise
+                if db < reach and y[k] < reach:
+                    w = offset_sum(phase(s[j], s[k], dx), db + y[k], dx, r2_open, kcode, ocode,
+                                   h, fscale, eta2, buf)
+                    if w != 0.0:
+                        fb += w * (u[j] - seen_velocity(wall_code, u[k], y[k], u[j], db, uw_bottom))
+                dk = B - y[k]
+                if dt_ < reach and dk < reach:
+                    w = offset_sum(phase(s[j], s[k], dx), dt_ + dk, dx, r2_open, kcode, ocode,
+                                   h, fscale, eta2, buf)
+                    if w != 0.0:
+                        ft += w * (u[j] - seen_velocity(wall_code, u[k], dk, u[j], dt_, uw_top))
+        out[j] = c * vol * (out[j] + fb + ft)
+        flux[0] += c * vol * fb
+        flux[1] += c * vol * ft
+
+
+@njit(error_model="numpy")
+def run_rows(u, s, y, s_wall, ffp_depth, geom, consts, uw_bottom, uw_top, nu, G, dt, nx,
+             max_steps, e0, tol, nc, energy, offset):
+    r"""Explicit steps of the row model, as ``_step_jit.run``: :math:`u^{n+1} = u^n + dt(\nu L u^n + G)`,
+    :math:`s^{n+1} = s^n + dt\,u^{n+1}` (kept mod dx), FFP offsets advance with their walls.
+
+    ``geom`` = (B, dx, reach, r2_open, h, vol), ``consts`` = (kcode, ocode, wall_code, fscale, c, eta2).
+    :math:`E_k = \tfrac12 V n_x\sum_j u_j^2`. Returns ``(steps, bad_step, bad_row, stopped)``.
+    """
+    B, dx, reach, r2_open, h, vol = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
+    kcode, ocode, wall_code = int(consts[0]), int(consts[1]), int(consts[2])
+    fscale, c, eta2 = consts[3], consts[4], consts[5]
+    ny = u.size
+    acc = np.empty(ny)
+    flux = np.zeros(2)
+    for n in range(1, max_steps + 1):
+        row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
+                      uw_bottom, uw_top, s_wall, ffp_depth, acc, flux)
+        for j in range(ny):
+            unew = u[j] + dt * (nu * acc[j] + G)
+            if not np.isfinite(unew):
+                return n - 1, n, j, False
+            acc[j] = unew
+        ek = 0.0
+        for j in range(ny):
+            u[j] = acc[j]
+            s[j] = phase(0.0, s[j] + dt * u[j], dx)
+            ek += u[j] * u[j]
+        s_wall[0] = phase(0.0, s_wall[0] + dt * uw_bottom, dx)
+        s_wall[1] = phase(0.0, s_wall[1] + dt * uw_top, dx)
+        g = offset + n
+        energy[g] = 0.5 * vol * nx * ek
+        if tol > 0.0 and g >= nc and abs(energy[g] - energy[g - nc]) < tol * e0:
+            return n, -1, -1, True
+    return max_steps, -1, -1, False
+

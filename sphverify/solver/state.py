@@ -1,0 +1,121 @@
+"""The state of a channel run, one class per solver: every particle, or one velocity per lattice row.
+
+Both expose the same small interface to ``sphverify.simulate``: ``advance`` runs
+explicit steps in compiled code, ``row_velocity``, ``row_spread`` and ``wall_flux``
+read the state, ``describe`` names a particle or row for error messages.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._rows_jit import row_laplacian, run_rows
+from ._step_jit import run
+
+__all__ = ["ParticleState", "RowState", "SOLVERS"]
+
+#: Solvers of :func:`sphverify.simulate` (``auto`` picks ``rows`` when the scene allows it).
+SOLVERS = ("auto", "particles", "rows")
+
+
+class ParticleState:
+    """Every fluid particle (and the FFP rows) of a :class:`~sphverify.solver.discrete.Channel`.
+
+    Parameters
+    ----------
+    channel : Channel
+    u_rows : ndarray, shape (ny,)
+        Initial velocity of each lattice row.
+    checkerboard : float
+        Amplitude of :math:`(-1)^{i+j}` added to particle (i, j)'s velocity.
+    """
+
+    solver = "particles"
+
+    def __init__(self, channel, u_rows, checkerboard=0.0):
+        lat = channel.lattice
+        self.channel = channel
+        self.x, self.y, self.row = lat.fluid()
+        col = np.tile(np.arange(lat.nx), lat.ny)
+        sign = np.where((col + self.row) % 2 == 0, 1.0, -1.0)
+        self.u = np.ascontiguousarray(np.asarray(u_rows, dtype=float)[self.row] + checkerboard * sign)
+        self.ffp_x = channel.ffp[0].copy()
+
+    def kinetic_energy(self) -> float:
+        return 0.5 * self.channel.lattice.volume * float(np.sum(self.u * self.u))
+
+    def advance(self, steps, uw, nu, G, dt, e0, tol, nc, energy, offset):
+        ch = self.channel
+        return run(self.x, self.y, self.u, self.ffp_x, ch.ffp[1], ch.ffp[2], ch.geom, ch.consts,
+                   uw[0], uw[1], nu, G, dt, steps, e0, tol, nc, energy, offset)
+
+    def row_velocity(self) -> np.ndarray:
+        lat = self.channel.lattice
+        return np.bincount(self.row, weights=self.u, minlength=lat.ny) / lat.nx
+
+    def row_spread(self) -> float:
+        """Largest max - min of the velocity within a lattice row."""
+        u = self.u.reshape(self.channel.lattice.ny, -1)
+        return float(np.max(u.max(axis=1) - u.min(axis=1)))
+
+    def wall_flux(self, uw):
+        """(bottom, top): the sum over fluid a of V * (wall k's contribution to (L u)_a)."""
+        return self.channel.laplacian(self.x, self.u, uw[0], uw[1], self.ffp_x)[1]
+
+    def describe(self, index) -> str:
+        return f"fluid particle {index} at (x, y) = ({self.x[index]:.6g}, {self.y[index]:.6g})"
+
+
+class RowState:
+    r"""One velocity :math:`u_j` and one x-offset :math:`s_j` (mod dx) per lattice row (``_rows_jit``).
+
+    Exact for x-periodic shear flows with v = 0 and no pressure: every particle
+    of a row then keeps the row's velocity. The checkerboard becomes :math:`(-1)^j`
+    (the row model has no modes that vary along x).
+    """
+
+    solver = "rows"
+
+    def __init__(self, channel, u_rows, checkerboard=0.0):
+        lat = channel.lattice
+        self.channel = channel
+        self.y = lat.y_rows
+        sign = np.where(np.arange(lat.ny) % 2 == 0, 1.0, -1.0)
+        self.u = np.ascontiguousarray(np.asarray(u_rows, dtype=float) + checkerboard * sign)
+        self.s = np.zeros(lat.ny)
+        self.s_wall = np.zeros(2)
+        ffp_y = channel.ffp[1]
+        self.ffp_depth = np.unique(-ffp_y[ffp_y < 0])        # depths of the FFP rows (both walls)
+        self.geom = np.array([lat.B, lat.dx, lat.reach, lat.r2_open, lat.h, lat.volume])
+
+    def kinetic_energy(self) -> float:
+        lat = self.channel.lattice
+        return 0.5 * lat.volume * lat.nx * float(np.sum(self.u * self.u))
+
+    def advance(self, steps, uw, nu, G, dt, e0, tol, nc, energy, offset):
+        return run_rows(self.u, self.s, self.y, self.s_wall, self.ffp_depth, self.geom,
+                        self.channel.consts, uw[0], uw[1], nu, G, dt, self.channel.lattice.nx,
+                        steps, e0, tol, nc, energy, offset)
+
+    def row_velocity(self) -> np.ndarray:
+        return self.u.copy()
+
+    def row_spread(self) -> float:
+        return 0.0
+
+    def laplacian(self, uw):
+        """(L u)_j of every row and the two wall fluxes at the current state."""
+        lat, g = self.channel.lattice, self.geom
+        kcode, ocode, wall_code = (int(v) for v in self.channel.consts[:3])
+        fscale, c, eta2 = self.channel.consts[3:]
+        out, flux = np.empty(lat.ny), np.zeros(2)
+        row_laplacian(self.u, self.s, self.y, g[0], g[1], g[2], g[3], kcode, ocode, wall_code, g[4],
+                      fscale, eta2, c, g[5], float(uw[0]), float(uw[1]), self.s_wall, self.ffp_depth,
+                      out, flux)
+        return out, flux
+
+    def wall_flux(self, uw):
+        lat = self.channel.lattice
+        return self.laplacian(uw)[1] * (lat.nx * lat.volume)
+
+    def describe(self, index) -> str:
+        return f"lattice row {index} at y = {self.y[index]:.6g}"
