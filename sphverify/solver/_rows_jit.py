@@ -73,11 +73,14 @@ def phase(s_from, s_to, dx):
 
 @njit(error_model="numpy")
 def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
-                  uw_bottom, uw_top, s_wall, ffp_depth, out, flux):
+                  uw_bottom, uw_top, s_wall, ffp_depth, kappa, out, flux):
     r"""(L u)_j of every row and the per-particle wall fluxes.
 
     ``s_wall`` = (offset of the bottom FFP rows, offset of the top FFP rows);
     ``ffp_depth`` the depths (j + 1/2) dx of the FFP rows beyond each wall.
+    ``kappa``, shape (2, ny) or empty: Takeda's imaginary particles as the
+    continuous boundary integral, wall term :math:`\kappa_k(y_j)(u_j - U_k)`
+    (``walls.takeda_integral``) instead of the image sum.
     ``flux[k]`` receives :math:`\sum_j cV\sum_{\text{sources of wall }k}` (per
     particle of the row; times nx it is the particle solver's sum over fluid particles).
     """
@@ -100,7 +103,10 @@ def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fs
         fb = 0.0
         ft = 0.0
         db, dt_ = y[j], B - y[j]
-        if wall_code == FFP:
+        if kappa.size > 0:
+            fb = kappa[0, j] * (u[j] - uw_bottom) / (c * vol)
+            ft = kappa[1, j] * (u[j] - uw_top) / (c * vol)
+        elif wall_code == FFP:
             for i in range(ffp_depth.size):
                 d = ffp_depth[i]
                 if db < reach:
@@ -131,7 +137,7 @@ def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fs
 
 
 @njit(error_model="numpy")
-def run_rows(u, s, y, s_wall, ffp_depth, geom, consts, uw_bottom, uw_top, nu, G, dt, nx,
+def run_rows(u, s, y, s_wall, ffp_depth, kappa, geom, consts, uw_bottom, uw_top, nu, G, dt, nx,
              max_steps, e0, tol, nc, energy, offset):
     r"""Explicit steps of the row model, as ``_step_jit.run``: :math:`u^{n+1} = u^n + dt(\nu L u^n + G)`,
     :math:`s^{n+1} = s^n + dt\,u^{n+1}` (kept mod dx), FFP offsets advance with their walls.
@@ -147,7 +153,7 @@ def run_rows(u, s, y, s_wall, ffp_depth, geom, consts, uw_bottom, uw_top, nu, G,
     flux = np.zeros(2)
     for n in range(1, max_steps + 1):
         row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
-                      uw_bottom, uw_top, s_wall, ffp_depth, acc, flux)
+                      uw_bottom, uw_top, s_wall, ffp_depth, kappa, acc, flux)
         for j in range(ny):
             unew = u[j] + dt * (nu * acc[j] + G)
             if not np.isfinite(unew):

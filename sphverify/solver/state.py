@@ -8,13 +8,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+from ..walls.takeda_integral import takeda_row_coefficients
 from ._rows_jit import row_laplacian, run_rows
 from ._step_jit import run
 
-__all__ = ["ParticleState", "RowState", "SOLVERS"]
+__all__ = ["ParticleState", "RowState", "SOLVERS", "TAKEDA_FORMS"]
 
 #: Solvers of :func:`sphverify.simulate` (``auto`` picks ``rows`` when the scene allows it).
 SOLVERS = ("auto", "particles", "rows")
+#: Forms of Takeda's wall term: the discrete image sum, or the continuous boundary integral.
+TAKEDA_FORMS = ("images", "integral")
 
 
 class ParticleState:
@@ -27,11 +31,16 @@ class ParticleState:
         Initial velocity of each lattice row.
     checkerboard : float
         Amplitude of :math:`(-1)^{i+j}` added to particle (i, j)'s velocity.
+    takeda : {"images", "integral"}
+        Takeda's wall term (``integral``: not yet in the particle solver).
     """
 
     solver = "particles"
 
-    def __init__(self, channel, u_rows, checkerboard=0.0):
+    def __init__(self, channel, u_rows, checkerboard=0.0, *, takeda="images"):
+        if takeda != "images":
+            raise InputError("`takeda` 'integral' runs with solver='rows' only; the particle solver "
+                             "sums the imaginary particles ('images')")
         lat = channel.lattice
         self.channel = channel
         self.x, self.y, self.row = lat.fluid()
@@ -75,10 +84,13 @@ class RowState:
 
     solver = "rows"
 
-    def __init__(self, channel, u_rows, checkerboard=0.0):
+    def __init__(self, channel, u_rows, checkerboard=0.0, *, takeda="images"):
         lat = channel.lattice
         self.channel = channel
         self.y = lat.y_rows
+        self.kappa = np.empty((0, 0))
+        if takeda == "integral":
+            self.kappa = np.ascontiguousarray(np.vstack(takeda_row_coefficients(channel)))
         sign = np.where(np.arange(lat.ny) % 2 == 0, 1.0, -1.0)
         self.u = np.ascontiguousarray(np.asarray(u_rows, dtype=float) + checkerboard * sign)
         self.s = np.zeros(lat.ny)
@@ -92,7 +104,7 @@ class RowState:
         return 0.5 * lat.volume * lat.nx * float(np.sum(self.u * self.u))
 
     def advance(self, steps, uw, nu, G, dt, e0, tol, nc, energy, offset):
-        return run_rows(self.u, self.s, self.y, self.s_wall, self.ffp_depth, self.geom,
+        return run_rows(self.u, self.s, self.y, self.s_wall, self.ffp_depth, self.kappa, self.geom,
                         self.channel.consts, uw[0], uw[1], nu, G, dt, self.channel.lattice.nx,
                         steps, e0, tol, nc, energy, offset)
 
@@ -110,7 +122,7 @@ class RowState:
         out, flux = np.empty(lat.ny), np.zeros(2)
         row_laplacian(self.u, self.s, self.y, g[0], g[1], g[2], g[3], kcode, ocode, wall_code, g[4],
                       fscale, eta2, c, g[5], float(uw[0]), float(uw[1]), self.s_wall, self.ffp_depth,
-                      out, flux)
+                      self.kappa, out, flux)
         return out, flux
 
     def wall_flux(self, uw):

@@ -109,3 +109,29 @@ def test_checkerboard_perturbation_enters_the_initial_energy_of_both_solvers():
     signs = np.where(np.arange(b.y.size) % 2 == 0, 1.0, -1.0)
     expected = 0.5 * b.dx**2 * (eps**2 * n + 2 * eps * round(2.0 / b.dx) * np.sum(signs * b.y))
     assert b.kinetic_energy[0] - base.kinetic_energy[0] == pytest.approx(expected, rel=1e-6)
+
+
+@pytest.mark.parametrize("operator", OPERATORS)
+def test_takeda_integral_form_adds_kappa_times_the_wall_slip(operator):
+    # u = 1 everywhere, walls at rest: the fluid terms vanish and each row sees only
+    # kappa(y) + kappa(B - y) of the continuous boundary integral (an independent quadrature)
+    from sphverify.walls.takeda_integral import takeda_coefficient
+
+    ch = Channel("takeda", operator, "gaussian3", 0.1, 0.5)
+    lat = ch.lattice
+    rows = RowState(ch, np.ones(lat.ny), takeda="integral")
+    rows.s[:] = np.random.default_rng(3).uniform(0, lat.dx, lat.ny)
+    lu, flux = rows.laplacian((0.0, 0.0))
+    kb = takeda_coefficient(operator, "gaussian3", 0.1, lat.y_rows)
+    kt = takeda_coefficient(operator, "gaussian3", 0.1, lat.B - lat.y_rows)
+    np.testing.assert_allclose(lu, kb + kt, rtol=1e-12, atol=1e-12 * np.abs(kb).max())
+    np.testing.assert_allclose(flux, [kb.sum(), kt.sum()], rtol=1e-12)
+
+
+def test_takeda_integral_form_is_refused_where_it_does_not_apply():
+    with pytest.raises(InputError, match="solver='rows' only"):
+        simulate("couette", "takeda", "mvt", h=0.1, t_end=0.1, takeda="integral", solver="particles")
+    with pytest.raises(InputError, match="wall 'takeda' only"):
+        simulate("couette", "gp-asm", "mvt", h=0.1, t_end=0.1, takeda="integral")
+    with pytest.raises(InputError, match="images, integral"):
+        simulate("couette", "takeda", "mvt", h=0.1, t_end=0.1, takeda="sum")

@@ -1,0 +1,223 @@
+r"""Takeda's imaginary particles as a continuous boundary integral: the wall coefficient kappa(d).
+
+A fluid particle at distance d from a wall moving with U_w sees, at depth
+:math:`\delta` beyond the wall, the imaginary velocity
+:math:`\tilde u = U_w - (\delta/d)(u - U_w)` (``walls._jit.mirror_rule``). Its
+contribution to :math:`L u = c\int (u - \tilde u)\,g(\mathbf e)\,F(s)\,dA'`,
+:math:`F = (1/s)\,dW/ds`, is :math:`(u - U_w)` times
+
+.. math:: \kappa(d) = c\int_{y'<0}\Bigl(1 + \frac{|y'|}{d}\Bigr)\,g(\mathbf e)\,F(s)\,dA',
+          \qquad s = |(x', y') - (0, d)|,
+
+which depends on d alone. In polar coordinates about the particle,
+:math:`x' = s\cos\theta`, :math:`y' = d - s\sin\theta`: the wall region is
+:math:`\sin\theta > d/s`, and there :math:`1 + |y'|/d = s\sin\theta/d`. The
+angular integral with :math:`\gamma = \cos\theta` is
+:math:`\int\sin\theta\,g\,d\theta = \int_{-\gamma_0}^{\gamma_0} g(\gamma)\,d\gamma =
+\Theta(\gamma_0)`, :math:`\gamma_0 = \sqrt{1 - d^2/s^2}` (MVT: :math:`2\gamma_0`,
+MCGVT: :math:`\tfrac23\gamma_0^3`). With :math:`F = \sigma_2 h^{-4}\,\varphi(q)`,
+:math:`\varphi = w'(q)/q`, a = d/h, and :math:`t = \sqrt{q^2 - a^2}` (so q dq = t dt),
+
+.. math:: \kappa(d) = \frac{c\,\sigma_2}{h^2}\,K(a), \qquad
+          K(a) = \frac1a\int_0^{\sqrt{R^2 - a^2}} \varphi(q)\,q\,\Theta(t/q)\,t\,dt,
+          \qquad q = \sqrt{a^2 + t^2},
+
+with R the kernel's radius; K = 0 for a >= R. K < 0 because :math:`\varphi < 0`.
+For the untruncated Gaussian (MVT) this is :math:`K = -\sqrt\pi\,e^{-a^2}/a`.
+
+References
+----------
+.. [1] H. Takeda, S. M. Miyama, M. Sekiya, Prog. Theor. Phys. 92 (1994) 939-960.
+.. [2] J. P. Morris, P. J. Fox, Y. Zhu, J. Comput. Phys. 136 (1997) 214-226.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from functools import lru_cache
+
+import numpy as np
+from numba import njit
+
+from .._validate import finite, finite_array, positive
+from ..errors import InputError, SphverifyWarning
+from ..kernels import KERNELS
+from ..kernels._jit import dw_q
+from ..operators import OPERATORS
+from ..operators._jit import direction_weight
+
+__all__ = ["takeda_coefficient", "takeda_row_coefficients"]
+
+#: Gauss-Legendre orders tried in turn until two agree within `tol`.
+_ORDERS = (12, 16, 24, 32, 48, 64)
+#: The t-pieces next to t = 0 are graded geometrically from t = a: the integrand has
+#: branch points (or poles, MCGVT) at t = +-i a, close to the real axis when a << R.
+_GRADE = 4.0
+
+
+@lru_cache(maxsize=None)
+def _nodes(n: int):
+    return np.polynomial.legendre.leggauss(n)
+
+
+@njit(error_model="numpy")
+def _angular(code_op, g0, xg, wg):
+    """Theta(g0) = integral of g over the chord [-g0, g0] of cos(theta).
+
+    Gauss-Legendre with the nodes ``xg`` (two suffice: g is a polynomial of
+    degree <= 2 in cos(theta) for both operators, and two nodes are exact to degree 3).
+    """
+    acc = 0.0
+    for i in range(xg.size):
+        acc += wg[i] * direction_weight(code_op, g0 * xg[i])
+    return g0 * acc
+
+
+@njit(error_model="numpy")
+def _reduced(a, radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg):
+    """K(a) of the module docstring, by Gauss-Legendre on pieces of t."""
+    if a >= radius_q:
+        return 0.0
+    T = math.sqrt((radius_q - a) * (radius_q + a))
+    edges = [T]
+    for ib in range(breaks_q.size):
+        b = breaks_q[ib]
+        if b > a:
+            edges.append(math.sqrt((b - a) * (b + a)))
+    g = a
+    while g < T:
+        edges.append(g)
+        g *= _GRADE
+    e = np.sort(np.array(edges))
+    acc = 0.0
+    lo = 0.0
+    for ie in range(e.size):
+        hi = e[ie]
+        if hi > lo:
+            half = 0.5 * (hi - lo)
+            for i in range(xr.size):
+                t = lo + half * (xr[i] + 1.0)
+                q = math.sqrt(a * a + t * t)
+                acc += half * wr[i] * dw_q(code_k, q) * q * _angular(code_op, t / q, xg, wg) * t
+            lo = hi
+    return acc / a
+
+
+@njit(error_model="numpy")
+def _reduced_profile(a, radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg, scale, out):
+    for i in range(a.size):
+        out[i] = scale * _reduced(a[i], radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg)
+
+
+def _profile(op, kern, h, a, order):
+    out = np.empty(a.size)
+    xr, wr = _nodes(order)
+    xg, wg = _nodes(2)
+    _reduced_profile(a, float(kern.quadrature_radius), np.asarray(kern.quadrature_breaks, dtype=float),
+                     kern.code, op.code, xr, wr, xg, wg, op.prefactor(2) * kern.norm(2) / h**2, out)
+    return out
+
+
+def takeda_coefficient(operator, kernel, h, d, *, tol=1e-12):
+    r"""Wall coefficient kappa(d) of Takeda's imaginary particles as a continuous integral.
+
+    .. math:: \kappa(d) = c\int_{y'<0}\Bigl(1 + \frac{|y'|}{d}\Bigr)\,g(\mathbf e)\,
+              \frac{1}{s}\frac{dW}{ds}(s)\,dx'\,dy', \qquad s = |(x', y') - (0, d)|,
+
+    so that the wall part of the SPH Laplacian of a particle at distance d
+    from a wall with velocity U_w is :math:`\kappa(d)\,(u - U_w)`; MVT: c = 2,
+    g = 1; MCGVT: c = 8, g = e_x^2 (see the module docstring for the reduction
+    to one integral). kappa < 0, and kappa = 0 exactly for d >= R h, R the
+    kernel's support (for the untruncated Gaussian its quadrature radius 9,
+    beyond which the neglected tail is below e^{-81}).
+
+    Parameters
+    ----------
+    operator, kernel : str or model object
+        Ids (``OPERATORS.ids()``, ``KERNELS.ids()``) or the objects.
+    h : float
+        Smoothing length, finite and > 0.
+    d : array_like
+        Distances from the wall, each finite and > 0 (units of h).
+    tol : float
+        Relative accuracy, in (0, 1): the Gauss-Legendre order is raised until
+        two orders agree within ``tol * |kappa|``.
+
+    Returns
+    -------
+    ndarray
+        kappa(d), shape ``np.shape(d)``, units 1/length^2.
+
+    Raises
+    ------
+    InputError
+        If `h` is not finite and > 0, any `d` is not finite and > 0, `tol`
+        is not in (0, 1), or an id is unknown.
+
+    Warns
+    -----
+    SphverifyWarning
+        If order 64 does not reach `tol`.
+
+    References
+    ----------
+    .. [1] H. Takeda, S. M. Miyama, M. Sekiya, Prog. Theor. Phys. 92 (1994) 939-960.
+    """
+    op = OPERATORS.resolve(operator, "operator")
+    kern = KERNELS.resolve(kernel, "kernel")
+    h = positive("h", h)
+    tol = finite("tol", tol)
+    if not 0.0 < tol < 1.0:
+        raise InputError(f"`tol` must be in (0, 1), got {tol!r}")
+    da = finite_array("d", d)
+    bad = ~(da > 0.0)
+    if bad.any():
+        idx = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise InputError(f"`d` must be > 0 (distance from the wall, fluid side); "
+                         f"element {idx} is {da[idx]!r}")
+    a = np.ascontiguousarray(da.ravel() / h)
+    prev = _profile(op, kern, h, a, _ORDERS[0])
+    for n in _ORDERS[1:]:
+        out = _profile(op, kern, h, a, n)
+        # Gauss-Legendre converges exponentially on these pieces: the change bounds prev's error
+        if np.all(np.abs(out - prev) <= tol * np.abs(out)):
+            break
+        prev = out
+    else:
+        warnings.warn(f"takeda_coefficient did not reach tol={tol:g} at order {_ORDERS[-1]}",
+                      SphverifyWarning, stacklevel=2)
+    return out.reshape(da.shape)
+
+
+def takeda_row_coefficients(channel, *, tol=1e-12):
+    r"""kappa at each lattice row's distance to the bottom and to the top wall of a ``Channel``.
+
+    Row j sits at :math:`y_j = (j + \tfrac12)\,dx`; its wall terms in the
+    continuous-Takeda solver are :math:`\kappa_{bot}[j]\,(u - U_{bot}) +
+    \kappa_{top}[j]\,(u - U_{top})`.
+
+    Parameters
+    ----------
+    channel : sphverify.solver.discrete.Channel
+        Supplies the operator, kernel, h, the row heights and B.
+    tol : float
+        As in :func:`takeda_coefficient`.
+
+    Returns
+    -------
+    bottom, top : ndarray, shape (ny,)
+        kappa(y_j) and kappa(B - y_j).
+
+    Raises
+    ------
+    TypeError
+        If `channel` has no ``lattice``, ``operator`` and ``kernel``.
+    """
+    try:
+        lat, op, kern = channel.lattice, channel.operator, channel.kernel
+    except AttributeError:
+        raise TypeError(f"`channel` must be a sphverify.solver.discrete.Channel, "
+                        f"got {type(channel).__name__}") from None
+    y = lat.y_rows
+    both = takeda_coefficient(op, kern, lat.h, np.concatenate([y, lat.B - y]), tol=tol)
+    return both[: y.size].copy(), both[y.size:].copy()
