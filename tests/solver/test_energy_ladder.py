@@ -1,0 +1,139 @@
+"""The kinetic-energy deviation study of the solver issue on the full h-ladder, every wall and operator.
+
+Row-reduced solver (equal to the particle solver to 1e-14, tests/solver/test_rows.py), from the
+exact steady state, E_k read at nu t / B^2 in {0.1, 1, 3}; h in {0.1, 0.05, 0.04, 0.025, 0.02,
+0.01} at dx/h = 0.5 and dx/h in {0.5, 0.25} at h = 0.05 and 0.025. CI runs h in {0.1, 0.05,
+0.025}; the whole ladder is ``slow``. As a script it prints the table::
+
+    python tests/solver/test_energy_ladder.py [full]
+
+Orders asserted (derivations in test_ladder.py's docstring), as apparent orders of consecutive
+triples (Celik et al. 2008, ``sphverify.convergence.richardson``), which need no knowledge of the
+h-independent limit at fixed dx/h (the operator's bulk bias; for MCGVT it also depends on the
+lattice's shear, so subtracting the unsheared -2 beta does not work there): Poiseuille GP-U0M
+order 1, GP-ASM and Takeda order 2; Couette GP-U0M order 1 at nu t / B^2 = 0.1; Couette ASM /
+Takeda at the level of the kernel cut (gaussian3) or MCGVT's sheared-row error, not of the wall.
+"""
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from sphverify import simulate
+from sphverify.convergence import richardson
+from sphverify.scenes import CouetteScene, PoiseuilleScene
+
+QUICK = (0.1, 0.05, 0.025)
+FULL = (0.1, 0.05, 0.04, 0.025, 0.02, 0.01)
+TAUS = (0.1, 1.0, 3.0)
+WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda")
+OPERATORS = ("mvt", "mcgvt")
+SCENES = {"couette": CouetteScene(), "poiseuille": PoiseuilleScene()}
+
+
+def run(scene, wall, operator, h, dx_over_h=0.5):
+    """Deviations (E_k / E_lattice - 1) at TAUS, the bulk bias and the final profile error."""
+    sc = SCENES[scene]
+    r = simulate(scene, wall, operator, h=h, dx_over_h=dx_over_h, t_end=TAUS[-1] * sc.B**2 / sc.nu)
+    dev = {tau: r.energy_at(tau * sc.B**2 / sc.nu) / r.kinetic_energy_exact_lattice - 1.0 for tau in TAUS}
+    scale = getattr(sc, "U0", 1.0)
+    return dict(dev=dev, bias=r.bulk_bias, err=r.profile_error_linf / scale, solver=r.solver)
+
+
+def orders(hs, values):
+    return [math.log(abs(values[i] / values[i + 1])) / math.log(hs[i] / hs[i + 1]) for i in range(len(hs) - 1)]
+
+
+def table(hs):
+    return {(s, w, o, h): run(s, w, o, h) for s in SCENES for w in WALLS for o in OPERATORS for h in hs}
+
+
+@pytest.fixture(scope="module")
+def quick():
+    return table(QUICK)
+
+
+@pytest.fixture(scope="module")
+def full():
+    return table(FULL)
+
+
+def apparent_orders(hs, values):
+    """Orders of consecutive triples without knowing the limit (the operator's bias at fixed dx/h)."""
+    return [richardson(hs[i:i + 3], values[i:i + 3]).order for i in range(len(hs) - 2)]
+
+
+def _check_poiseuille(data, hs, operator):
+    u0m = [data["poiseuille", "gp-u0m", operator, h]["dev"][3.0] for h in hs]
+    # U0M transmits half the wall shear (continuous level): less drag, more energy, O(h)
+    assert all(d > 0 for d in u0m)
+    p = apparent_orders(hs, u0m)
+    assert all(0.75 < q < 1.3 for q in p), (u0m, p)
+    for wall in ("gp-asm", "takeda"):
+        dev = [data["poiseuille", wall, operator, h]["dev"][3.0] for h in hs]
+        p = apparent_orders(hs, dev)
+        assert all(1.6 < q < 2.4 for q in p), (wall, dev, p)
+    # the paper's ratio: the U0M wall part over the ASM wall part grows like 1/h ("about ten" holds
+    # at one h only). Wall parts as differences between successive h (the h-independent bias drops out)
+    asm = [data["poiseuille", "gp-asm", operator, h]["dev"][3.0] for h in hs]
+    walls = [(u0m[i] - u0m[i + 1]) / (asm[i] - asm[i + 1]) for i in range(len(hs) - 1)]
+    assert all(a < b for a, b in zip(walls, walls[1:])), walls
+    if operator == "mvt":      # MVT's bias is small (-4e-4): the raw ratio grows too (MCGVT's -1.2 % hides it)
+        ratio = [u / a for u, a in zip(u0m, asm)]
+        assert all(a < b for a, b in zip(ratio, ratio[1:])), ratio
+
+
+@pytest.mark.parametrize("operator", OPERATORS)
+def test_poiseuille_orders_quick(quick, operator):
+    _check_poiseuille(quick, QUICK, operator)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("operator", OPERATORS)
+def test_poiseuille_orders_full_ladder(full, operator):
+    _check_poiseuille(full, FULL, operator)
+
+
+@pytest.mark.parametrize("operator", OPERATORS)
+def test_couette_u0m_loses_energy_at_first_order_and_asm_takeda_do_not(quick, operator):
+    u0m = [quick["couette", "gp-u0m", operator, h]["dev"][0.1] for h in QUICK]
+    p = orders(QUICK, u0m)
+    assert all(d < 0 for d in u0m) and all(0.7 < q < 1.3 for q in p), (u0m, p)
+    for wall in ("gp-asm", "takeda"):
+        for h in QUICK:
+            dev = quick["couette", wall, operator, h]["dev"][3.0]
+            # gaussian3's cut at q = 3 (MVT) / MCGVT's sheared ghost rows: far below U0M's loss
+            assert abs(dev) < 2e-3 * abs(quick["couette", "gp-u0m", operator, h]["dev"][3.0]) or abs(dev) < 1e-4
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("h", [0.05, 0.025])
+@pytest.mark.parametrize("wall", WALLS)
+def test_finer_spacing_at_fixed_h_shrinks_the_operator_bias_not_the_u0m_wall_loss(wall, h):
+    coarse, fine = run("poiseuille", wall, "mvt", h, 0.5), run("poiseuille", wall, "mvt", h, 0.25)
+    assert abs(fine["bias"]) < abs(coarse["bias"])
+    if wall == "gp-u0m":       # the O(h) wall defect is a continuous-level effect: dx/h does not cure it
+        assert fine["dev"][3.0] == pytest.approx(coarse["dev"][3.0], rel=0.2)
+
+
+def main(argv):
+    hs = FULL if "full" in argv else QUICK
+    print(f"{'scene':10s} {'wall':7s} {'op':6s} {'h':>6s} " + " ".join(f"dev@{t:<5g}" for t in TAUS)
+          + "   bias      err")
+    data = table(hs)
+    for (s, w, o, h), r in data.items():
+        print(f"{s:10s} {w:7s} {o:6s} {h:6g} " + " ".join(f"{r['dev'][t]:+.3e}" for t in TAUS)
+              + f" {r['bias']:+.2e} {r['err']:.2e}")
+    for s in SCENES:
+        for w in WALLS:
+            for o in OPERATORS:
+                d = [data[s, w, o, h]["dev"][3.0] for h in hs]
+                try:
+                    print(s, w, o, "apparent orders at tau=3:", np.round(apparent_orders(hs, d), 2))
+                except Exception as exc:      # e.g. ASM on Couette: no converging sequence
+                    print(s, w, o, "apparent orders at tau=3: none,", exc)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
