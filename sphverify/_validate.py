@@ -7,32 +7,99 @@ import numpy as np
 
 from .errors import DivergedError, InputError
 
-__all__ = ["positive", "finite", "nonnegative_array", "finite_array", "check_finite_result"]
+__all__ = ["positive", "finite", "scale", "magnitude", "flag", "nonnegative_array", "finite_array",
+           "finite_sequence", "check_finite_result", "SCALE_RANGE"]
+
+#: Allowed magnitudes of the dimensional inputs of the scenes and solvers (lengths, velocities,
+#: forcing, Reynolds numbers, h). Within it every derived quantity the solvers form -- nu,
+#: U0, E0 ~ U^2 L B, the kernel factor 1/h^4 times a velocity -- stays a normal double with
+#: at least 1e50 to spare, so that no product overflows or underflows silently.
+SCALE_RANGE = (1e-50, 1e50)
+
+
+def _show(value) -> str:
+    """repr of `value`, cut to 60 characters (a huge int would fill the message)."""
+    s = repr(value)
+    return s if len(s) <= 60 else s[:57] + "..."
 
 
 def finite(name: str, value) -> float:
+    """`value` as a finite float.
+
+    Raises TypeError (naming `name`) for non-numbers -- None, strings, bools, complex
+    numbers -- and InputError for arrays that are not scalars, and for nan, +-inf and
+    numbers too large for a double (a huge int).
+    """
+    # bool is an int and "0.1" converts with float(): both are almost always a mistake here
+    if isinstance(value, (bool, np.bool_, str, bytes, complex, np.complexfloating)):
+        raise TypeError(f"`{name}` must be a real number, got {type(value).__name__} {_show(value)}")
+    if isinstance(value, np.ndarray) and value.ndim != 0:
+        raise InputError(f"`{name}` must be a scalar real number, got an array of shape {value.shape}")
     try:
         v = float(value)
+    except OverflowError:
+        raise InputError(f"`{name}` must be finite (a double), got {_show(value)}") from None
     except (TypeError, ValueError):
         raise TypeError(f"`{name}` must be a real number, got {type(value).__name__}") from None
     if not math.isfinite(v):
-        raise InputError(f"`{name}` must be finite, got {value!r}")
+        raise InputError(f"`{name}` must be finite, got {_show(value)}")
     return v
 
 
 def positive(name: str, value) -> float:
     v = finite(name, value)
     if not v > 0.0:
-        raise InputError(f"`{name}` must be finite and > 0, got {value!r}")
+        raise InputError(f"`{name}` must be finite and > 0, got {_show(value)}")
     return v
 
 
+def scale(name: str, value) -> float:
+    """A positive dimensional input: finite, > 0 and within :data:`SCALE_RANGE`."""
+    v = positive(name, value)
+    lo, hi = SCALE_RANGE
+    if not lo <= v <= hi:
+        raise InputError(f"`{name}` must be in [{lo:g}, {hi:g}], got {_show(value)}")
+    return v
+
+
+def magnitude(name: str, value, *, zero=True) -> float:
+    """A signed dimensional input: finite with |value| within :data:`SCALE_RANGE` (or 0 if `zero`)."""
+    v = finite(name, value)
+    lo, hi = SCALE_RANGE
+    if (v == 0.0 and not zero) or (v != 0.0 and not lo <= abs(v) <= hi):
+        allowed = f"[{lo:g}, {hi:g}]" + (" or 0" if zero else "")
+        raise InputError(f"|`{name}`| must be in {allowed}, got {_show(value)}")
+    return v
+
+
+def flag(name: str, value) -> bool:
+    """`value` as a bool; only True/False (Python or numpy) are accepted."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"`{name}` must be True or False, got {type(value).__name__} {_show(value)}")
+    return bool(value)
+
+
 def finite_array(name: str, a) -> np.ndarray:
-    arr = np.asarray(a, dtype=float)
+    if isinstance(a, (str, bytes)) or np.iscomplexobj(a):
+        raise TypeError(f"`{name}` must be an array of real numbers, got {type(a).__name__}")
+    try:
+        arr = np.asarray(a, dtype=float)
+    except OverflowError:
+        raise InputError(f"`{name}` must be finite everywhere (doubles)") from None
+    except (TypeError, ValueError):
+        raise TypeError(f"`{name}` must be an array of real numbers, got {type(a).__name__}") from None
     bad = ~np.isfinite(arr)
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])
         raise InputError(f"`{name}` must be finite everywhere; element {idx} is {arr[idx]!r}")
+    return arr
+
+
+def finite_sequence(name: str, a) -> np.ndarray:
+    """A 1-D sequence of finite reals (a scalar or a 2-D array is refused, not reshaped)."""
+    arr = finite_array(name, a)
+    if arr.ndim != 1:
+        raise InputError(f"`{name}` must be a 1-D sequence of numbers, got shape {arr.shape}")
     return arr
 
 

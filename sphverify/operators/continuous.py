@@ -7,7 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .._validate import check_finite_result, finite, nonnegative_array, positive
+from .._validate import SCALE_RANGE, check_finite_result, finite, magnitude, nonnegative_array, scale
 from ..errors import InputError, SphverifyWarning
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
@@ -89,6 +89,35 @@ def _scale(field, kern, h, y, values):
             + floor)
 
 
+#: The quadrature methods refuse heights where the rounding of f (eps |f|) exceeds this
+#: fraction of the true differences f(y) - f(y') across the kernel support.
+_ROUNDING_LIMIT = 1e-6
+
+
+def _check_resolvable(field, kern, h, y, Uw):
+    """InputError if, at some y, h is too small to resolve f next to its own rounding.
+
+    The quadrature sums differences f(y) - f(y') over |y - y'| < R h, each rounded to
+    eps |f(y)|; their true size is about |f'(y)| R h + |f''(y)| (R h)^2 / 2 (plus the slip
+    |f(0) - Uw| within R h of the wall). Where the rounding dominates -- at y/h ~ 1e49 all
+    differences are 0 and L f = 0 came back silently -- the result is noise. A locally
+    constant f has exact (zero) differences and passes; the closed forms drop the
+    constant first and are not checked.
+    """
+    reach = min(kern.quadrature_radius, 9.0) * h
+    slip = np.where(y < reach, abs(float(field.value(0.0)) - Uw), 0.0)
+    variation = np.abs(field.d1(y)) * reach + 0.5 * np.abs(field.d2(y)) * reach**2 + slip
+    noise = np.finfo(float).eps * np.abs(field.value(y))
+    bad = (variation > 0) & (noise > _ROUNDING_LIMIT * variation)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(
+            f"`y` = {float(y[i])!r} is too far from the wall for `h` = {h!r}: the rounding of f there "
+            f"(eps |f| = {noise[i]:.3g}) exceeds {_ROUNDING_LIMIT:g} of its variation over the kernel "
+            f"support ({variation[i]:.3g}); use a larger h, smaller y, or method 'closed' "
+            f"(Gaussian, polynomial fields)")
+
+
 def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol=1e-10, order=None):
     r"""Continuous SPH Laplacian of u = (f(y), 0) next to a flat no-slip wall.
 
@@ -105,7 +134,7 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
         Ids (see ``FIELDS.ids()``, ``WALLS.ids()``, ``OPERATORS.ids()``,
         ``KERNELS.ids()``) or the objects themselves.
     h : float
-        Smoothing length, finite and > 0, in the units of `y`.
+        Smoothing length, in [1e-50, 1e50] (``_validate.SCALE_RANGE``), in the units of `y`.
     y : array_like
         Distances from the wall (wall at 0, fluid side), each finite and >= 0.
     Uw : float
@@ -137,8 +166,8 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     Raises
     ------
     InputError
-        If `h` is not finite and > 0, any `y` is negative or not finite, `Uw` is
-        not finite, an id, `method`, `tol` or `order` is invalid, ``closed`` is
+        If `h` is not in [1e-50, 1e50], any `y` is negative, above 1e50 or not
+        finite, `Uw` is not 0 or of magnitude in [1e-50, 1e50], an id, `method`, `tol` or `order` is invalid, ``closed`` is
         asked for where no closed form exists, or `wall` is ``takeda`` with slip
         (f(0) != Uw) at y = 0.
 
@@ -166,10 +195,14 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     wall = WALLS.resolve(wall, "wall")
     op = OPERATORS.resolve(operator, "operator")
     kern = KERNELS.resolve(kernel, "kernel")
-    h = positive("h", h)
-    Uw = finite("Uw", Uw)
+    # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
+    h = scale("h", h)
+    Uw = magnitude("Uw", Uw)
     ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
-    if method not in METHODS:
+    if ya.size and ya.max() > SCALE_RANGE[1]:
+        raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
+                         f"got {ya.max()!r}")
+    if not isinstance(method, str) or method not in METHODS:
         raise InputError(f"unknown method {method!r} for `method`; valid: {', '.join(METHODS)}")
     tol = finite("tol", tol)
     if not 0.0 < tol < 1.0:
@@ -183,7 +216,11 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     if method == "closed" and not has_closed:
         raise InputError("`method` 'closed' exists only for kernel 'gaussian' and polynomial "
                          f"fields; got kernel {kern.id!r}, field {field!r}")
+    if flat.size == 0:   # nothing to evaluate (the quadrature's scale is a max over y)
+        return np.empty(ya.shape)
     on_line = isinstance(kern, Gaussian) and method != "polar"
+    if flat.size and not (method == "closed" or (method == "auto" and has_closed)):
+        _check_resolvable(field, kern, h, flat, Uw)
 
     def gauss(n):
         if on_line:

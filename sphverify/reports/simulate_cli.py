@@ -8,6 +8,7 @@ from ..operators import OPERATORS
 from ..scenes import SCENES
 from ..walls import WALLS
 from ..scenes.simulate import STARTS, simulate
+from ..solver.state import SOLVERS, TAKEDA_FORMS
 
 __all__ = ["add_simulate_parser", "run_simulate"]
 
@@ -35,6 +36,10 @@ def add_simulate_parser(sub):
     p.add_argument("--dt-factor", type=float, default=0.125, help="C in dt = C h^2/nu (default: %(default)s)")
     p.add_argument("--eta2", type=float, default=0.0, help="regularisation eta^2 (default: %(default)s)")
     p.add_argument("--allow-unstable", action="store_true", help="skip the stability check of --dt-factor")
+    p.add_argument("--solver", default="auto", choices=SOLVERS,
+                   help="every particle, one velocity per lattice row, or auto (default: %(default)s)")
+    p.add_argument("--takeda", default="images", choices=TAKEDA_FORMS,
+                   help="Takeda's wall term: image sum or boundary integral (default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(run=run_simulate)
     return p
@@ -42,12 +47,13 @@ def add_simulate_parser(sub):
 
 def run_simulate(args) -> int:
     r = simulate(args.scene, args.wall, args.operator, args.kernel, args.h, args.dx_over_h, args.start,
-                 args.t_end, args.dt_factor, eta2=args.eta2, allow_unstable=args.allow_unstable)
+                 args.t_end, args.dt_factor, eta2=args.eta2, allow_unstable=args.allow_unstable,
+                 solver=args.solver, takeda=args.takeda)
     nu_b2 = SCENES.resolve(args.scene).nu / SCENES.resolve(args.scene).B ** 2
     fixed = {tau: r.energy_at(tau / nu_b2) for tau in (0.1, 1.0, 3.0) if tau / nu_b2 <= r.times[-1]}
     if args.json:
         print(json.dumps({"scene": r.scene, "wall": r.wall, "operator": r.operator, "kernel": r.kernel,
-                          "h": r.h, "dx": r.dx, "eta2": r.eta2, "steps": r.steps, "t": float(r.times[-1]),
+                          "h": r.h, "dx": r.dx, "eta2": r.eta2, "solver": r.solver, "steps": r.steps, "t": float(r.times[-1]),
                           "stopped_by": r.stopped_by, "kinetic_energy": float(r.kinetic_energy[-1]),
                           "kinetic_energy_exact": r.kinetic_energy_exact,
                           "kinetic_energy_exact_lattice": r.kinetic_energy_exact_lattice,

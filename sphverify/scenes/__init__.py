@@ -2,9 +2,11 @@
 from .._registry import Registry
 from ._base import Scene, lattice_rows
 from .couette import CouetteScene
+from .physics import PARTICLE_SOLVER, Physics, SolverParts
 from .poiseuille import PoiseuilleScene
 
-__all__ = ["SCENES", "Scene", "CouetteScene", "PoiseuilleScene", "lattice_rows"]
+__all__ = ["SCENES", "Scene", "CouetteScene", "PoiseuilleScene", "Physics", "SolverParts", "PARTICLE_SOLVER",
+           "lattice_rows"]
 
 SCENES: Registry[Scene] = Registry("scene", Scene)
 for _cls in (CouetteScene, PoiseuilleScene):

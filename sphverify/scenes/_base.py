@@ -8,6 +8,7 @@ import numpy as np
 from .._validate import finite, positive
 from ..errors import InputError
 from ..solver.lattice import lattice_rows
+from .physics import Physics
 
 __all__ = ["Scene", "lattice_rows", "TRANSIENT_METHODS"]
 
@@ -44,6 +45,19 @@ class Scene:
     tol_stop = 1e-5
     #: Number of consecutive steps nc of the stopping criterion.
     nc = 10
+
+    # -------------------------------------------------------------- physics
+    @property
+    def physics(self) -> Physics:
+        """The physics parts this scene uses (:class:`Physics`), derived from its parameters.
+
+        The channel flow: viscous, x-periodic, both walls, x-velocity only; a body
+        force iff G != 0, moving walls iff a wall velocity is nonzero. Started from
+        rest or from the steady profile, the particles stay at rest unless a body
+        force or a moving wall drives them.
+        """
+        body, moving = self.G != 0.0, self.U_bottom != 0.0 or self.U_top != 0.0
+        return Physics(body_force=body, moving_walls=moving, particles_move=body or moving)
 
     # --------------------------------------------------------------- steady
     @property

@@ -6,9 +6,10 @@ import math
 import numpy as np
 from scipy.special import erfc
 
-from .._validate import finite, positive
+from .._validate import magnitude, scale
 from ..fields import Couette
 from ._base import Scene, sine_terms
+from .physics import Physics
 
 __all__ = ["CouetteScene"]
 
@@ -31,13 +32,13 @@ class CouetteScene(Scene):
     Parameters
     ----------
     Uw : float
-        Top-wall velocity, finite (the paper: 1).
+        Top-wall velocity, 0 or |Uw| in [1e-50, 1e50] (the paper: 1).
     B : float
-        Channel width, > 0 (1).
+        Channel width, in [1e-50, 1e50] (1).
     L : float
-        Periodic length, > 0 (2).
+        Periodic length, in [1e-50, 1e50] (2).
     Re : float
-        Reynolds number :math:`U_w B/\nu`, > 0 (32, as Monaghan's), so :math:`\nu = U_w B/Re`.
+        Reynolds number :math:`U_w B/\nu`, in [1e-50, 1e50] (32, as Monaghan's), so :math:`\nu = U_w B/Re`.
 
     References
     ----------
@@ -49,10 +50,17 @@ class CouetteScene(Scene):
     tol_stop = 1e-5
 
     def __init__(self, Uw=1.0, B=1.0, L=2.0, Re=32.0):
-        self.U_top = finite("Uw", Uw)
-        self.B, self.L, self.Re = positive("B", B), positive("L", L), positive("Re", Re)
+        # magnitudes within SCALE_RANGE: nu = |Uw| B / Re and E0 ~ Uw^2 L B then stay normal doubles
+        self.U_top = magnitude("Uw", Uw)
+        self.B, self.L, self.Re = scale("B", B), scale("L", L), scale("Re", Re)
         self.nu = abs(self.U_top) * self.B / self.Re if self.U_top != 0 else self.B / self.Re
         self.G = 0.0
+
+    @property
+    def physics(self) -> Physics:
+        """No body force; the top wall moves (and drives the particles) iff Uw != 0."""
+        moving = self.U_top != 0.0
+        return Physics(body_force=False, moving_walls=moving, particles_move=moving)
 
     @property
     def steady_field(self):

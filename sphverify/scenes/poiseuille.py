@@ -6,9 +6,10 @@ import math
 import numpy as np
 from scipy.special import erfc
 
-from .._validate import finite, positive
+from .._validate import scale
 from ..fields import Poiseuille
 from ._base import Scene, sine_terms
+from .physics import Physics
 
 __all__ = ["PoiseuilleScene", "i2erfc4", "ierfc4"]
 
@@ -63,10 +64,16 @@ class PoiseuilleScene(Scene):
     tol_stop = 1e-6
 
     def __init__(self, G=1.0, B=1.0, L=2.0, Re=10.0):
-        self.G = positive("G", G)
-        self.B, self.L, self.Re = positive("B", B), positive("L", L), positive("Re", Re)
+        # magnitudes within SCALE_RANGE: nu, U0 and E0 ~ U0^2 L B then stay normal doubles
+        self.G = scale("G", G)
+        self.B, self.L, self.Re = scale("B", B), scale("L", L), scale("Re", Re)
         self.nu = math.sqrt(self.G * self.B**3 / (8.0 * self.Re))
         self.U_top = 0.0
+
+    @property
+    def physics(self) -> Physics:
+        """The body force G > 0 drives the particles; both walls at rest."""
+        return Physics(body_force=True, moving_walls=False, particles_move=True)
 
     @property
     def U0(self) -> float:

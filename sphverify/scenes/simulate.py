@@ -6,10 +6,10 @@ import time
 
 import numpy as np
 
-from .._validate import finite, positive
+from .._validate import finite, finite_sequence, flag, positive
 from ..errors import DivergedError, InputError
 from ..solver.discrete import Channel
-from ..solver.state import SOLVERS, ParticleState, RowState
+from ..solver.state import SOLVERS, TAKEDA_FORMS, ParticleState, RowState
 from ..solver.result import SimulationResult
 from ..solver.stability import bulk_laplacian_of_quadratic, stability_bound
 from . import SCENES
@@ -23,6 +23,9 @@ STARTS = ("steady", "rest")
 TAU_MAX = 5.0
 #: Runs from rest apply the stopping criterion only after this nu t / B^2.
 TAU_REST_MIN = 0.5
+#: Largest number of time steps a run may take (refused beyond it, before running): the
+#: paper's criterion runs at h = 0.02 take about 1e5 steps; 1e7 steps is h ~ 0.002.
+MAX_STEPS = 10_000_000
 
 
 def _choose_solver(solver, scene):
@@ -35,7 +38,7 @@ def _choose_solver(solver, scene):
 
 def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,
              dt_factor=0.125, *, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX,
-             solver="auto", perturbation=0.0):
+             solver="auto", perturbation=0.0, takeda="images"):
     r"""Run the x-periodic channel flow of `scene` with the discrete SPH viscous term.
 
     Pressure terms removed, v = 0, density 1 (the paper's setting): for each
@@ -75,7 +78,8 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     allow_unstable : bool
         Skip the stability check of `dt_factor` (for stability studies).
     save_times : sequence of float
-        Times (<= the end time) at which to store the row-mean profile.
+        Times in [0, t_end] (criterion runs: [0, tau_max B^2/nu]) at which to store
+        the row-mean profile; those after a criterion stop are not taken.
     tau_max : float
         Safety net of the criterion runs, in units of B^2/nu.
     solver : {"auto", "particles", "rows"}
@@ -89,6 +93,12 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
         Amplitude of a checkerboard :math:`(-1)^{i+j}` added to the initial
         velocity of particle (i, j) (``rows``: :math:`(-1)^j`), to seed the
         unstable modes in stability studies.
+    takeda : {"images", "integral"}
+        With wall ``takeda``: the imaginary particles summed (``images``, as
+        Takeda et al.) or their continuous boundary integral
+        :math:`\kappa(d_a)(u_a - U_w)` (``integral``, ``walls.takeda_integral``;
+        row solver). The integral is not exact on linear fields at finite dx/h
+        (the lattice sum over the fluid no longer matches it).
 
     Returns
     -------
@@ -97,11 +107,17 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     Raises
     ------
     InputError
-        Unknown ids, wall ``none``, h <= 0, dx_over_h outside (0, 1], B/dx or
-        L/dx not integers, t_end <= 0, dt_factor <= 0, eta2 < 0, `start` unknown,
-        or dt_factor above the stability bound of the discrete operator on the
+        Unknown ids, wall ``none``, h <= 0 or outside [1e-50, 1e50], dx_over_h
+        outside (0, 1], B/dx or L/dx not integers, more than
+        ``lattice.MAX_PARTICLES`` fluid particles, t_end <= 0 (or nu t_end/B^2
+        underflowing), dt_factor <= 0, a run of more than :data:`MAX_STEPS` steps
+        (t_end or tau_max over dt), eta2 < 0, `start` unknown, `save_times` not a
+        1-D sequence in range, or dt_factor above the stability bound of the discrete operator on the
         unsheared lattice (all x-wavenumbers included; ``stability.py``) unless
         ``allow_unstable``.
+    TypeError
+        A number that is not a real number (None, str, bool, complex), or
+        `allow_unstable` not a bool.
     DivergedError
         A non-finite velocity during the run; the message names the step, the
         time and the fluid particle.
@@ -127,16 +143,35 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     (10, True)
     """
     sc = SCENES.resolve(scene, "scene")
-    if start not in STARTS:
+    if not isinstance(start, str) or start not in STARTS:
         raise InputError(f"unknown start {start!r}; valid: {', '.join(STARTS)}")
-    if solver not in SOLVERS:
+    if not isinstance(solver, str) or solver not in SOLVERS:
         raise InputError(f"unknown solver {solver!r}; valid: {', '.join(SOLVERS)}")
     perturbation = finite("perturbation", perturbation)
-    ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2)
+    if not isinstance(takeda, str) or takeda not in TAKEDA_FORMS:
+        raise InputError(f"unknown takeda form {takeda!r}; valid: {', '.join(TAKEDA_FORMS)}")
+    ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2, physics=sc.physics)
     C = positive("dt_factor", dt_factor)
     tau_max = positive("tau_max", tau_max)
     if t_end is not None:
         t_end = positive("t_end", t_end)
+    allow_unstable = flag("allow_unstable", allow_unstable)
+    # bound the work before anything runs: the step count is (nu t / B^2) / (C h^2 / B^2), so a
+    # huge nu (with t_end given), a tiny dt_factor or a huge tau_max would never finish
+    dt = C * ch.lattice.h**2 / sc.nu
+    if not dt > 0.0:
+        raise InputError(f"`dt_factor` {C!r} makes dt = C h^2/nu underflow to 0 (h = {ch.lattice.h!r}, "
+                         f"nu = {sc.nu!r})")
+    t_run = t_end if t_end is not None else tau_max * sc.B**2 / sc.nu
+    if t_end is not None and not sc.nu * t_end / sc.B**2 >= np.finfo(float).tiny:
+        raise InputError(f"`t_end` {t_end!r} is nu t_end / B^2 = 0 channel times (it underflows); "
+                         f"allowed: nu t_end / B^2 >= {np.finfo(float).tiny:.3g}")
+    if not t_run / dt <= MAX_STEPS:
+        what = "`t_end`" if t_end is not None else "`tau_max`"
+        raise InputError(
+            f"{what} asks for {t_run / dt:.3g} steps of dt = {dt:.3g} (nu t / B^2 = {sc.nu * t_run / sc.B**2:.3g},"
+            f" dt_factor = {C!r}, h = {ch.lattice.h!r}), more than MAX_STEPS = {MAX_STEPS:g}: shorten the run "
+            f"or raise h or dt_factor")
     if not allow_unstable:
         bound = stability_bound(ch)
         if C > bound.dt_factor_max:
@@ -145,14 +180,17 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
                 f"{ch.operator.id}/{ch.kernel.id}/{ch.wall.id} at dx/h = {dx_over_h!r} "
                 f"(max |lambda| h^2 = {bound.lambda_max_h2:.4f}); pass allow_unstable=True to run anyway")
     lat = ch.lattice
-    dt = C * lat.h**2 / sc.nu
-    saves = np.sort(np.asarray([finite("save_times", s) for s in save_times], dtype=float))
-    if saves.size and (saves[0] < 0 or (t_end is not None and saves[-1] > t_end * (1 + 1e-12))):
-        raise InputError("`save_times` must lie in [0, t_end]")
+    saves = np.sort(finite_sequence("save_times", save_times))
+    if saves.size and (saves[0] < 0 or saves[-1] > t_run * (1 + 1e-12)):
+        end = "t_end" if t_end is not None else "tau_max B^2/nu, the latest end of a criterion run"
+        raise InputError(f"`save_times` must lie in [0, {end}] = [0, {t_run!r}]; got "
+                         f"[{saves[0]!r}, {saves[-1]!r}]")
 
     u_rows = sc.steady(lat.y_rows) if start == "steady" else np.zeros(lat.ny)
     state_cls = ParticleState if _choose_solver(solver, sc) == "particles" else RowState
-    state = state_cls(ch, u_rows, perturbation)
+    if takeda != "images" and ch.wall.id != "takeda":
+        raise InputError(f"`takeda` {takeda!r} applies to wall 'takeda' only, not {ch.wall.id!r}")
+    state = state_cls(ch, u_rows, perturbation, takeda=takeda)
     e0 = sc.kinetic_energy_exact()
 
     # the plan: segments (steps, tol); tol = 0 runs a fixed number of steps

@@ -233,13 +233,26 @@ def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kcode, ocode, h, inv_h2
 
 
 @njit(error_model="numpy")
+def reaches_no_wall(ya, B, r2_open):
+    """True if no wall source can lie within the support of a fluid particle at height ya.
+
+    Every wall source lies at y <= 0 or y >= B, so its squared distance from
+    the particle is at least ya^2 or (B - ya)^2 (also in rounded arithmetic:
+    rounding is monotonic); when both reach r2_open, every wall term is an
+    exact zero. False for a NaN height (it must reach the sums).
+    """
+    return ya * ya >= r2_open and (B - ya) * (B - ya) >= r2_open
+
+
+@njit(error_model="numpy")
 def _padded(n):
     return (n + BLOCK_PAD - 1) // BLOCK_PAD * BLOCK_PAD
 
 
 @njit(error_model="numpy")
 def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, m, B, h, r2_open,
-                     kcode, ocode, fscale, c, vol, eta2, wall_code, uw_bottom, uw_top, out, wall_flux):
+                     kcode, ocode, fscale, c, vol, eta2, wall_code, uw_bottom, uw_top, out, wall_flux,
+                     skip_far_walls, work):
     """As :func:`laplacian_sources`, visiting each fluid-fluid pair once.
 
     Fluid particles (``X, Y, U`` at the extended positions of
@@ -259,6 +272,14 @@ def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, 
     sources and the halo's onto their particles. Wall sources (columns
     e - m .. e + m of rows cy - m .. cy + m) are buffered per cell too and
     summed one-sided. Needs ncx >= 2 m + 1 (distinct wrapped columns).
+
+    With ``skip_far_walls`` a fluid particle whose support cannot reach a
+    wall (:func:`reaches_no_wall`) skips the wall-source loop, and a cell of
+    such particles does not even buffer its wall sources; without it every
+    particle of a cell with wall sources within m cell rows runs the loop
+    (its out-of-reach terms are masked to exact zeros, so the results are
+    equal). ``work`` (int64, 3) accumulates the fluid particles that ran the
+    wall loop, the wall candidates and the fluid candidates they evaluated.
     """
     ne = ncx + 2 * m
     nf = out.size
@@ -305,7 +326,14 @@ def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, 
             BU[nb:nbp] = 0.0
             BA[:nbp] = 0.0
             nw = 0
-            for cy in range(max(cy0 - m, 0), min(cy0 + m + 1, ncy)):
+            cy_end = min(cy0 + m + 1, ncy)
+            if skip_far_walls:          # a cell of particles that reach no wall buffers no wall source
+                near = False
+                for p in range(p0, p1):
+                    near = near or not reaches_no_wall(Y[p], B, r2_open)
+                if not near:
+                    cy_end = 0
+            for cy in range(max(cy0 - m, 0), cy_end):
                 row = cy * ne
                 q0, q1 = wstart[row + e - m], wstart[row + e + m + 1]
                 WBX[nw:nw + q1 - q0] = WX[q0:q1]
@@ -326,9 +354,12 @@ def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, 
                 ua = U[p]
                 s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kcode, ocode, h, inv_h2,
                                       r2_open, fscale, eta2, buf)
+                work[2] += nb - (p - p0 + 1)
                 fb = 0.0
                 ft = 0.0
-                if nw > 0:
+                if nw > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
+                    work[0] += 1
+                    work[1] += nwp
                     fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kcode, ocode, h, inv_h2,
                                               r2_open, fscale, eta2, wall_code, B, uw_bottom, uw_top, buf, buf2)
                 acc_e[p] += s + (fb + ft)

@@ -38,24 +38,69 @@ def seen_velocity(wall_code, su, sd, ua, da, uw):
 
 
 @njit(error_model="numpy")
-def build_sources(wall_code, fx, fy, fu, B, reach, ffp_x, ffp_y, ffp_kind, uw_bottom, uw_top):
-    """Fluid particles followed by the wall sources of the current state.
+def wall_sources(wall_code, fy, B, reach, ffp_y, ffp_kind):
+    """The wall sources of fluid heights `fy`, as the particle each one copies: ``(parent, kind, y, d)``.
 
     Mirror models (GP-ASM, GP-U0M, Takeda) mirror every fluid particle closer
-    than `reach` to a wall, keeping its x; FFP appends the fixed rows
-    ``ffp_x, ffp_y`` (kinds ``ffp_kind``). Returns ``(sx, sy, su, sd, kind)``.
+    than `reach` to a wall (``parent`` = that fluid particle, whose x and
+    velocity the source takes); FFP lists its fixed rows (``parent`` = the
+    index into ``ffp_y``). ``y`` is the source's height, ``d`` its distance
+    beyond its wall, ``kind`` BOTTOM or TOP. Fluid particles at least `reach`
+    from both walls get no source: their support cannot reach a wall. The
+    sources depend on heights only, so with no vertical motion they are
+    fixed for the whole run (only their x and velocity follow the fluid).
+    """
+    nf = fy.size
+    if wall_code == FFP:
+        nw = ffp_y.size
+        parent = np.arange(nw)
+        kind = ffp_kind.copy()
+        y = ffp_y.copy()
+        d = np.where(ffp_kind == BOTTOM, -ffp_y, ffp_y - B)
+        return parent, kind, y, d
+    nw = 0
+    for a in range(nf):
+        if fy[a] < reach:
+            nw += 1
+        if B - fy[a] < reach:
+            nw += 1
+    parent = np.empty(nw, dtype=np.int64)
+    kind = np.empty(nw, dtype=np.int64)
+    y = np.empty(nw)
+    d = np.empty(nw)
+    p = 0
+    for a in range(nf):
+        if fy[a] < reach:
+            parent[p], kind[p], y[p], d[p] = a, BOTTOM, -fy[a], fy[a]
+            p += 1
+        if B - fy[a] < reach:
+            parent[p], kind[p], y[p], d[p] = a, TOP, 2.0 * B - fy[a], B - fy[a]
+            p += 1
+    return parent, kind, y, d
+
+
+@njit(error_model="numpy")
+def source_x_u(wall_code, fx, fu, ffp_x, parent, kind, uw_bottom, uw_top, k):
+    """Current (x, stored velocity) of wall source k of :func:`wall_sources`.
+
+    Mirror models: the parent fluid particle's x and velocity; FFP: the fixed
+    particle's x and its wall's velocity.
+    """
+    j = parent[k]
+    if wall_code == FFP:
+        return ffp_x[j], uw_bottom if kind[k] == BOTTOM else uw_top
+    return fx[j], fu[j]
+
+
+@njit(error_model="numpy")
+def build_sources(wall_code, fx, fy, fu, B, reach, ffp_x, ffp_y, ffp_kind, uw_bottom, uw_top):
+    """Fluid particles followed by the wall sources of the current state (:func:`wall_sources`).
+
+    Returns ``(sx, sy, su, sd, kind)``: the fluid particles first (kind FLUID, d = 0).
     """
     nf = fx.size
-    if wall_code == FFP:
-        nw = ffp_x.size
-    else:
-        nw = 0
-        for a in range(nf):
-            if fy[a] < reach:
-                nw += 1
-            if B - fy[a] < reach:
-                nw += 1
-    n = nf + nw
+    parent, wkind, wy, wd = wall_sources(wall_code, fy, B, reach, ffp_y, ffp_kind)
+    n = nf + parent.size
     sx = np.empty(n)
     sy = np.empty(n)
     su = np.empty(n)
@@ -64,33 +109,9 @@ def build_sources(wall_code, fx, fy, fu, B, reach, ffp_x, ffp_y, ffp_kind, uw_bo
     sx[:nf] = fx
     sy[:nf] = fy
     su[:nf] = fu
-    p = nf
-    if wall_code == FFP:
-        for k in range(nw):
-            sx[p] = ffp_x[k]
-            sy[p] = ffp_y[k]
-            kind[p] = ffp_kind[k]
-            if ffp_kind[k] == BOTTOM:
-                su[p] = uw_bottom
-                sd[p] = -ffp_y[k]
-            else:
-                su[p] = uw_top
-                sd[p] = ffp_y[k] - B
-            p += 1
-    else:
-        for a in range(nf):
-            if fy[a] < reach:
-                sx[p] = fx[a]
-                sy[p] = -fy[a]
-                su[p] = fu[a]
-                sd[p] = fy[a]
-                kind[p] = BOTTOM
-                p += 1
-            if B - fy[a] < reach:
-                sx[p] = fx[a]
-                sy[p] = 2.0 * B - fy[a]
-                su[p] = fu[a]
-                sd[p] = B - fy[a]
-                kind[p] = TOP
-                p += 1
+    for k in range(parent.size):
+        sx[nf + k], su[nf + k] = source_x_u(wall_code, fx, fu, ffp_x, parent, wkind, uw_bottom, uw_top, k)
+    sy[nf:] = wy
+    sd[nf:] = wd
+    kind[nf:] = wkind
     return sx, sy, su, sd, kind

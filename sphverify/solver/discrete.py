@@ -1,18 +1,79 @@
-"""The discrete SPH Laplacian on the channel lattice (no time stepping)."""
+"""The discrete SPH Laplacian on the channel lattice, and the particle solver's run settings (its skips)."""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import finite, positive
+from .._validate import finite, finite_array, positive
 from ..errors import InputError
 from ..kernels import KERNELS
 from ..operators import OPERATORS
 from ..walls import WALLS
 from ..walls._jit import FFP, NONE
-from ._step_jit import evaluate
+from ._step_jit import (PLAN_BODY_FORCE, PLAN_CELLS_X, PLAN_FAR_WALLS, PLAN_MOVE, PLAN_MOVE_WALLS, PLAN_SIZE,
+                        STAT_SIZE, evaluate, run_plan)
+from ._viscous_jit import STRIP_M
 from .lattice import Lattice
 
-__all__ = ["Channel", "discrete_laplacian"]
+__all__ = ["Channel", "Skips", "discrete_laplacian"]
+
+
+@dataclass(frozen=True)
+class Skips:
+    """Which of the particle solver's skips are on; each can be switched off to measure what it saves.
+
+    A skip only ever leaves out work whose effect is nil for the scene, so the
+    results with it on equal those with it off (to rounding: the reuse of the
+    neighbour structure changes the summation order).
+
+    Parameters
+    ----------
+    far_walls : bool
+        Fluid particles whose support cannot reach a wall skip the wall-source loop (default on).
+    body_force : bool
+        No body-force add when the scene has none (default on).
+    positions : bool
+        No position update when the scene's particles do not move (default on).
+    wall_positions : bool
+        No FFP position update when the scene's walls do not move (default on).
+    verlet_skin : float or None
+        Reuse the neighbour structure (no cell sort, no new wall sources) while
+        no interacting pair has moved by more than the skin relative to each
+        other; cells are then at least (interaction radius + skin) wide in x.
+        An absolute length >= 0 (0 uses the slack the cell grid has anyway);
+        None (default) rebuilds every step. The reuse does not pay here: at
+        h = 0.02, dx/h = 0.5 the rebuild is 3.5-6 % of an evaluation and the
+        per-step reuse test ~1 %, while a skin widens every candidate strip
+        (+3 % fluid candidates at 0.1 h, +10 % at 0.25 h, +18 % at 0.5 h; see
+        tests/benchmarks/test_skip_bench.py).
+
+    Raises
+    ------
+    InputError
+        A flag that is not a bool, or a negative or non-finite skin.
+    """
+
+    far_walls: bool = True
+    body_force: bool = True
+    positions: bool = True
+    wall_positions: bool = True
+    verlet_skin: float | None = None
+
+    def __post_init__(self):
+        for name in ("far_walls", "body_force", "positions", "wall_positions"):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"`{name}` must be a bool, got {getattr(self, name)!r}")
+        if self.verlet_skin is not None:
+            skin = finite("verlet_skin", self.verlet_skin)
+            if skin < 0:
+                raise InputError(f"`verlet_skin` must be >= 0 or None, got {self.verlet_skin!r}")
+            object.__setattr__(self, "verlet_skin", skin)
+
+    @classmethod
+    def none(cls) -> "Skips":
+        """Every skip off: each part runs every step (the reference of the skip tests)."""
+        return cls(far_walls=False, body_force=False, positions=False, wall_positions=False, verlet_skin=None)
 
 
 class Channel:
@@ -31,9 +92,16 @@ class Channel:
         Periodic length and channel width.
     eta2 : float
         Regularisation eta^2 >= 0 of the pair term (0: none; Morris et al.: 0.01 h^2).
+    physics : sphverify.scenes.Physics, optional
+        The parts the scene uses; checked against the particle solver
+        (``physics.check_supported()``) and used by :meth:`plan` to skip the
+        others. None: every part runs.
+    skips : Skips, optional
+        Which skips :meth:`plan` applies (default ``Skips()``).
     """
 
-    def __init__(self, wall, operator, kernel, h, dx_over_h, *, L=2.0, B=1.0, eta2=0.0):
+    def __init__(self, wall, operator, kernel, h, dx_over_h, *, L=2.0, B=1.0, eta2=0.0, physics=None,
+                 skips=None):
         self.wall = WALLS.resolve(wall, "wall")
         self.operator = OPERATORS.resolve(operator, "operator")
         self.kernel = KERNELS.resolve(kernel, "kernel")
@@ -59,6 +127,80 @@ class Channel:
             self.ffp = lat.ffp_rows()
         else:
             self.ffp = (np.empty(0), np.empty(0), np.empty(0, dtype=np.int64))
+        if physics is not None:
+            physics.check_supported()
+        self.physics = physics
+        if skips is not None and not isinstance(skips, Skips):
+            raise InputError(f"`skips` must be a Skips, got {skips!r}")
+        self.skips = Skips() if skips is None else skips
+
+    def reuse_cells(self, skin):
+        """Number of x cells of the reused neighbour structure with x skin >= `skin` (``run_plan``).
+
+        Cells of width L / n >= (interaction radius + skin) (1 + 1e-9).
+
+        Raises
+        ------
+        InputError
+            If fewer than 3 such cells fit in L (the halved loop needs
+            2 STRIP_M + 1 distinct strip columns).
+        """
+        lat = self.lattice
+        n = int(lat.L // ((lat.reach + skin) * (1.0 + 1e-9)))
+        if n * STRIP_M < 2 * STRIP_M + 1:
+            raise InputError(f"`verlet_skin` {skin!r} is too large: L = {lat.L} must hold 3 cells of "
+                             f"interaction radius + skin ({lat.reach + skin!r})")
+        return n
+
+    def plan(self, G=0.0, uw_bottom=0.0, uw_top=0.0, u=None):
+        """The ``plan`` array of ``_step_jit.run_plan``: the parts to run for this scene and these skips.
+
+        A part is left out only if its skip is on and the scene's physics says
+        it is nil; that claim is checked against the run's values: `G` (body
+        force) and the wall velocities. Particles declared at rest still move
+        if the initial velocities `u` are not all zero (a perturbed start).
+
+        Raises
+        ------
+        InputError
+            If the physics contradicts the values (a body force it does not
+            declare, a wall moving that it declares at rest, particles at rest
+            with a body force or a moving wall).
+        """
+        ph, sk = self.physics, self.skips
+        at_rest = False
+        if ph is not None:
+            if not ph.body_force and G != 0.0:
+                raise InputError(f"the scene's physics has no body force but G = {G!r}")
+            if not ph.moving_walls and (uw_bottom != 0.0 or uw_top != 0.0):
+                raise InputError(f"the scene's physics has walls at rest but wall velocities "
+                                 f"({uw_bottom!r}, {uw_top!r})")
+            if not ph.particles_move and (ph.body_force or ph.moving_walls):
+                raise InputError("the scene's physics has particles at rest, but a body force or a moving "
+                                 "wall moves them")
+            at_rest = not ph.particles_move and (u is None or not np.any(np.asarray(u) != 0.0))
+        plan = np.zeros(PLAN_SIZE)
+        plan[PLAN_FAR_WALLS] = float(sk.far_walls)
+        plan[PLAN_BODY_FORCE] = float(not (sk.body_force and ph is not None and not ph.body_force))
+        plan[PLAN_MOVE] = float(not (sk.positions and at_rest))
+        plan[PLAN_MOVE_WALLS] = float(not (sk.wall_positions and ph is not None and not ph.moving_walls))
+        if sk.verlet_skin is not None:
+            plan[PLAN_CELLS_X] = float(self.reuse_cells(sk.verlet_skin))
+        return plan
+
+    def advance(self, x, y, u, ffp_x, uw, nu, G, dt, steps, e0, tol, nc, energy, offset, stats=None):
+        """Explicit steps of the particle solver (``_step_jit.run_plan``) with :meth:`plan`'s parts.
+
+        Updates `x`, `u`, `ffp_x` in place (contiguous float arrays); `uw` is
+        (bottom, top) wall velocity; `stats` (int64, ``STAT_SIZE``) accumulates the
+        solver's counters if given. Returns ``(steps, bad_step, bad_particle, stopped)``
+        as ``run_plan``.
+        """
+        plan = self.plan(G, uw[0], uw[1], u)
+        if stats is None:
+            stats = np.zeros(STAT_SIZE, dtype=np.int64)
+        return run_plan(x, y, u, ffp_x, self.ffp[1], self.ffp[2], self.geom, self.consts, float(uw[0]),
+                        float(uw[1]), nu, G, dt, steps, e0, tol, nc, energy, offset, plan, stats)
 
     def laplacian(self, x, u, uw_bottom=0.0, uw_top=0.0, ffp_x=None):
         """(L u)_a of every fluid particle (lattice order) and the two wall fluxes.
@@ -116,10 +258,10 @@ def discrete_laplacian(field, wall, operator, kernel, h, dx_over_h, *, Uw=0.0, U
     lat = ch.lattice
     x, y, row = lat.fluid()
     if row_shift is not None:
-        shift = np.asarray(row_shift, dtype=float)
+        shift = finite_array("row_shift", row_shift)
         if shift.shape != (lat.ny,):
             raise InputError(f"`row_shift` must have shape ({lat.ny},), got {shift.shape}")
-        x = x + shift[row]
+        x = x + np.mod(shift, lat.L)[row]          # reduced first: exact, x + 1e300 would lose x
         x = x - lat.L * np.floor((x + 0.5 * lat.L) / lat.L)
     uw_top = float(field.value(lat.B)) if Uw_top is None else finite("Uw_top", Uw_top)
     out, _ = ch.laplacian(x, field.value(y), finite("Uw", Uw), uw_top)

@@ -6,17 +6,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import positive, scale
 from ..errors import InputError
 from ._viscous_jit import EDGE_RTOL
 from ._walls_jit import BOTTOM, TOP
 
-__all__ = ["Lattice", "UNBOUNDED_CUTOFF", "lattice_rows"]
+__all__ = ["Lattice", "UNBOUNDED_CUTOFF", "MAX_PARTICLES", "lattice_rows"]
 
 #: Interaction radius, in units of h, of kernels with unbounded support (the
 #: Gaussian): w'(q)/q = -2 e^{-q^2} is 4.6e-16 at q = 6, below double rounding
 #: of the sums it enters.
 UNBOUNDED_CUTOFF = 6.0
+
+#: Largest number of fluid particles (L/dx)(B/dx) a lattice may have: 4e6 is h = B/1000 at
+#: dx/h = 0.5 on the paper's L = 2B, some 1 GB of solver arrays; beyond it the run
+#: (steps ~ 1/h^2 on top) would not finish, so the lattice is refused instead of allocated.
+MAX_PARTICLES = 4_000_000
 
 
 def lattice_rows(B: float, dx: float, *, rtol: float = 1e-9) -> int:
@@ -65,13 +70,28 @@ class Lattice:
     B: float = 1.0
 
     def __post_init__(self):
-        positive("h", self.h)
-        positive("dx", self.dx)
-        lattice_rows(self.B, self.dx)
+        scale("h", self.h)
+        try:
+            positive("dx", self.dx)
+        except InputError:   # dx = dx_over_h * h: a subnormal dx_over_h underflows to dx = 0
+            raise InputError(f"`dx` = dx_over_h * h must be finite and > 0, got {self.dx!r} "
+                             f"(h = {self.h!r}): increase `dx_over_h`") from None
+        # count before lattice_rows and anything else allocates: B/dx may not even be a double
+        with np.errstate(over="ignore"):
+            count = np.float64(positive("L", self.L)) / self.dx * (np.float64(positive("B", self.B)) / self.dx)
+        if not count <= MAX_PARTICLES:
+            raise InputError(f"h = {self.h!r}, dx = {self.dx!r} give (L/dx)(B/dx) = {float(count):.3g} fluid "
+                             f"particles, more than MAX_PARTICLES = {MAX_PARTICLES:g}: increase h or dx_over_h")
+        try:
+            lattice_rows(self.B, self.dx)
+        except InputError as exc:   # name the argument the caller chose: dx = dx_over_h * h
+            raise InputError(f"{exc} (dx = dx_over_h * h = {self.dx!r} with h = {self.h!r}): choose "
+                             f"`dx_over_h` so that B/dx is an integer") from None
         try:
             lattice_rows(self.L, self.dx)
         except InputError:
-            raise InputError(f"`L/dx` must be a positive integer, got {self.L / self.dx!r}") from None
+            raise InputError(f"`L/dx` must be a positive integer, got {self.L / self.dx!r} (dx = dx_over_h * h "
+                             f"= {self.dx!r}): choose `dx_over_h` or L so that it is") from None
         if 3.0 * self.reach * (1.0 + 1e-9) > self.L:
             raise InputError(f"the periodic length L = {self.L} must be at least 3 interaction radii "
                              f"({self.reach!r}): decrease h")

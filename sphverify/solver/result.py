@@ -82,7 +82,13 @@ class SimulationResult:
 
     @property
     def deviation(self) -> np.ndarray:
-        """(E_k - E_lattice) / E_lattice at every step (against the lattice sum of the exact profile)."""
+        """(E_k - E_lattice) / E_lattice at every step (against the lattice sum of the exact profile).
+
+        For a scene at rest (E_lattice = 0, e.g. Couette with Uw = 0) the relative
+        deviation is undefined and this is E_k itself, the absolute deviation.
+        """
+        if self.kinetic_energy_exact_lattice == 0.0:
+            return self.kinetic_energy.copy()
         return self.kinetic_energy / self.kinetic_energy_exact_lattice - 1.0
 
     def energy_at(self, t) -> float:
@@ -102,7 +108,7 @@ class SimulationResult:
         """A few lines: setup, E_k deviation next to the operator's bulk bias, profile and wall errors."""
         return (f"{self.scene} {self.wall} {self.operator} {self.kernel} h={self.h:g} dx={self.dx:g} "
                 f"eta2={self.eta2:g}\n"
-                f"  steps={self.steps} t={self.times[-1]:.6g} stopped_by={self.stopped_by} "
+                f"  solver={self.solver} steps={self.steps} t={self.times[-1]:.6g} stopped_by={self.stopped_by} "
                 f"wall_time={self.wall_time:.3g}s\n"
                 f"  E_k={self.kinetic_energy[-1]:.10g} E0={self.kinetic_energy_exact:.10g} "
                 f"E0_lattice={self.kinetic_energy_exact_lattice:.10g} "

@@ -11,7 +11,6 @@ import numpy as np
 from ..errors import InputError
 from ..walls.takeda_integral import takeda_row_coefficients
 from ._rows_jit import row_laplacian, run_rows
-from ._step_jit import run
 
 __all__ = ["ParticleState", "RowState", "SOLVERS", "TAKEDA_FORMS"]
 
@@ -53,9 +52,9 @@ class ParticleState:
         return 0.5 * self.channel.lattice.volume * float(np.sum(self.u * self.u))
 
     def advance(self, steps, uw, nu, G, dt, e0, tol, nc, energy, offset):
-        ch = self.channel
-        return run(self.x, self.y, self.u, self.ffp_x, ch.ffp[1], ch.ffp[2], ch.geom, ch.consts,
-                   uw[0], uw[1], nu, G, dt, steps, e0, tol, nc, energy, offset)
+        # ``Channel.advance`` runs only the parts the scene's physics turns on (``Skips``)
+        return self.channel.advance(self.x, self.y, self.u, self.ffp_x, uw, nu, G, dt, steps, e0, tol, nc,
+                                    energy, offset)
 
     def row_velocity(self) -> np.ndarray:
         lat = self.channel.lattice

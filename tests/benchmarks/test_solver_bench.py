@@ -116,3 +116,41 @@ def test_bench_twenty_steps(benchmark, wall):
                 unique_pairs_per_second=STEPS * info["unique_pairs"] / st.mean,
                 max_abs_deviation=float(np.abs(dev).max()))
     benchmark.extra_info.update(info)
+
+
+@pytest.mark.benchmark(group="20 steps, h=0.02")
+@pytest.mark.parametrize("wall", ["gp-asm", "ffp"])
+def test_bench_twenty_steps_rows(benchmark, wall):
+    """The same 20 steps with the row-reduced solver (``_rows_jit.run_rows``, 100 rows), a fresh state each round.
+
+    Records the largest difference of the final velocity from the particle solver's (run once here).
+    """
+    from sphverify.solver.state import ParticleState, RowState
+
+    sc = SCENES.resolve("couette", "scene")
+    ch = Channel(wall, "mvt", "gaussian3", H, RATIO, L=sc.L, B=sc.B)
+    u0 = sc.steady(ch.lattice.y_rows)
+    dt = 0.125 * H * H / sc.nu
+    uw = (sc.U_bottom, sc.U_top)
+    state = {}
+
+    def setup():
+        state["s"] = RowState(ch, u0)
+        return (STEPS, uw, sc.nu, sc.G, dt, 1.0, 0.0, sc.nc, np.empty(STEPS + 1), 0), {}
+
+    def advance(*args):
+        return state["s"].advance(*args)
+
+    advance(*setup()[0])                           # warm the JIT
+    steps, bad_step, _, _ = benchmark.pedantic(advance, setup=setup, rounds=20, iterations=1)
+    assert steps == STEPS and bad_step == -1
+    parts = ParticleState(ch, u0)
+    parts.advance(STEPS, uw, sc.nu, sc.G, dt, 1.0, 0.0, sc.nc, np.empty(STEPS + 1), 0)
+    diff = float(np.abs(parts.row_velocity() - state["s"].u).max())
+    assert diff < 1e-12
+    st = benchmark.stats.stats
+    n = ch.lattice.n
+    benchmark.extra_info.update(
+        solver="rows", rows=ch.lattice.ny, particles=n, steps=STEPS, dt=dt,
+        us_per_step=st.mean / STEPS * 1e6, us_per_particle_step=st.mean / (STEPS * n) * 1e6,
+        min_us_per_particle_step=st.min / (STEPS * n) * 1e6, max_abs_diff_from_particles=diff)

@@ -32,3 +32,20 @@ def test_simulate_command_prints_text_summary(capsys):
 def test_simulate_command_refuses_wall_none():
     with pytest.raises(SystemExit):
         _parser().parse_args(["simulate", "couette", "--wall", "none"])
+
+
+@pytest.mark.parametrize("solver", ["particles", "rows"])
+def test_simulate_command_runs_the_chosen_solver(capsys, solver):
+    args = _parser().parse_args(["simulate", "poiseuille", "--h", "0.1", "--t-end", "0.5", "--json",
+                                 "--solver", solver])
+    assert args.run(args) == 0
+    assert json.loads(capsys.readouterr().out)["solver"] == solver
+
+
+def test_simulate_command_takeda_integral(capsys):
+    args = _parser().parse_args(["simulate", "couette", "--wall", "takeda", "--takeda", "integral",
+                                 "--h", "0.1", "--t-end", "0.5", "--json"])
+    assert args.run(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    # the boundary integral is not exact on the linear profile at dx/h = 0.5 (the image sum is)
+    assert out["solver"] == "rows" and 1e-6 < abs(out["deviation"]) < 1e-2
