@@ -39,3 +39,29 @@ def _dispatch():
 
 
 dw_q = _dispatch()
+
+
+def _dispatch_w():
+    """Build ``w_q(code, q)``: the shape function w(q) of the kernel with private ``code``."""
+    from .gaussian import gaussian3_w, gaussian_w
+    from .splines import cubic_w, quintic_w
+    from .wendland import wendland_c2_w, wendland_c4_w
+
+    @njit(error_model="numpy")
+    def w_q(code, q):
+        if code == 0:
+            return gaussian_w(q)
+        if code == 1:
+            return gaussian3_w(q)
+        if code == 2:
+            return wendland_c2_w(q)
+        if code == 3:
+            return wendland_c4_w(q)
+        if code == 4:
+            return cubic_w(q)
+        return quintic_w(q)
+
+    return w_q
+
+
+w_q = _dispatch_w()

@@ -126,3 +126,11 @@ def test_kernel_rejects_bad_dimension_and_id():
         KERNELS.resolve("gaussian").norm(4)
     with pytest.raises(InputError, match="valid: cubic-spline, gaussian"):
         KERNELS.resolve("gauss")
+
+
+def test_code_dispatch_reaches_each_kernels_own_shape_functions():
+    from sphverify.kernels._jit import dw_q, w_q
+
+    for k in KERNELS:
+        for q in (0.0, 0.3, 1.0, 1.7, 2.5, 2.99, 3.5):
+            assert w_q(k.code, q) == k._w(q) and dw_q(k.code, q) == k._dw_q(q), (k.id, q)
