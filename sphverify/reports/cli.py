@@ -129,6 +129,12 @@ def _simulate_parser(sub):
     add_simulate_parser(sub)
 
 
+def _stress_parser(sub):
+    from .stress_cli import add_stress_parser
+
+    add_stress_parser(sub)
+
+
 def _bench_parser(sub):
     p = sub.add_parser(
         "bench",
@@ -159,6 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     _reproduce_parser(sub)
     _simulate_parser(sub)
     _bench_parser(sub)
+    _stress_parser(sub)
     return parser
 
 

@@ -183,6 +183,10 @@ def reproduce(out=DEFAULT_OUT, *, level="quick", ladder=None, jobs=1, force=Fals
             except NotRun:  # its cases are missing: the claims table already says why
                 continue
             entries.append(FigureEntry(f"figures/{spec.file}", spec.title, caption))
+    if "solver" not in skipped:               # the Stability section: eigenvalue bounds, no runs
+        from .stress_cli import reproduce_stability_entry
+
+        entries.append(FigureEntry(*reproduce_stability_entry(out, fig_dir)))
 
     settings = {"level": plan.level, "h ladder (continuous)": ", ".join(f"{h:g}" for h in plan.ladder),
                 "points per profile (0 ≤ y/h ≤ 6)": plan.points,

@@ -46,7 +46,7 @@ def offset_sum(delta, dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf):
         return 0.0
     half = math.sqrt(r2_open - dy2)
     m_lo = int(math.floor((-half - delta) / dx)) - 1
-    n = int(math.ceil((half - delta) / dx)) + 2 - m_lo
+    n = min(int(math.ceil((half - delta) / dx)) + 2 - m_lo, buf.size)
     if kcode == _G0 or kcode == _G1:
         inv_h2 = 1.0 / (h * h)
         plain = ocode == MVT and eta2 == 0.0
@@ -68,7 +68,8 @@ def phase(s_from, s_to, dx):
     r""":math:`(s_{to} - s_{from}) \bmod dx` in [0, dx)."""
     d = s_to - s_from
     d -= dx * math.floor(d / dx)
-    return d if d < dx else 0.0
+    # rounding of a huge |d| (a diverging run) can land outside [0, dx); offset_sum's m range needs it inside
+    return d if 0.0 <= d < dx else 0.0
 
 
 @njit(error_model="numpy")

@@ -135,3 +135,12 @@ def test_takeda_integral_form_is_refused_where_it_does_not_apply():
         simulate("couette", "gp-asm", "mvt", h=0.1, t_end=0.1, takeda="integral")
     with pytest.raises(InputError, match="images, integral"):
         simulate("couette", "takeda", "mvt", h=0.1, t_end=0.1, takeda="sum")
+
+
+def test_phase_stays_in_one_spacing_for_huge_offsets():
+    from sphverify.solver._rows_jit import phase
+
+    dx = 0.05
+    for d in (1e14 + 0.3, -1e14 - 0.7, 1e300, -1e300, 3 * dx, -dx, 0.0, dx * (1 - 1e-16)):
+        p = phase(0.0, d, dx)
+        assert 0.0 <= p < dx, (d, p)
