@@ -7,7 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .._validate import SCALE_RANGE, check_finite_result, finite, magnitude, nonnegative_array, scale
+from .._validate import SCALE_RANGE, check_finite_result, finite, nonnegative_array, scale
 from ..errors import InputError, SphverifyWarning
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
@@ -89,33 +89,26 @@ def _scale(field, kern, h, y, values):
             + floor)
 
 
-#: The quadrature methods refuse heights where the rounding of f (eps |f|) exceeds this
-#: fraction of the true differences f(y) - f(y') across the kernel support.
+#: The quadrature methods refuse heights y where a double cannot resolve the kernel's
+#: offsets: eps * y above this fraction of h.
 _ROUNDING_LIMIT = 1e-6
 
 
-def _check_resolvable(field, kern, h, y, Uw):
-    """InputError if, at some y, h is too small to resolve f next to its own rounding.
+def _check_resolvable(h, y):
+    """InputError if, at some y, the quadrature nodes y +- s (s ~ h) are not resolvable doubles.
 
-    The quadrature sums differences f(y) - f(y') over |y - y'| < R h, each rounded to
-    eps |f(y)|; their true size is about |f'(y)| R h + |f''(y)| (R h)^2 / 2 (plus the slip
-    |f(0) - Uw| within R h of the wall). Where the rounding dominates -- at y/h ~ 1e49 all
-    differences are 0 and L f = 0 came back silently -- the result is noise. A locally
-    constant f has exact (zero) differences and passes; the closed forms drop the
-    constant first and are not checked.
+    The fields' differences f(y) - f(y') are computed stably (``fields._jit.difference``),
+    so a large or nearly constant f costs no digits; but the node coordinates themselves
+    round to eps * y: at y/h ~ 1e49 every y' = y + s rounds to y and L f = 0 came back
+    silently. The closed forms never form y + s and are not checked.
     """
-    reach = min(kern.quadrature_radius, 9.0) * h
-    slip = np.where(y < reach, abs(float(field.value(0.0)) - Uw), 0.0)
-    variation = np.abs(field.d1(y)) * reach + 0.5 * np.abs(field.d2(y)) * reach**2 + slip
-    noise = np.finfo(float).eps * np.abs(field.value(y))
-    bad = (variation > 0) & (noise > _ROUNDING_LIMIT * variation)
+    bad = np.finfo(float).eps * y > _ROUNDING_LIMIT * h
     if bad.any():
         i = int(np.argmax(bad))
         raise InputError(
-            f"`y` = {float(y[i])!r} is too far from the wall for `h` = {h!r}: the rounding of f there "
-            f"(eps |f| = {noise[i]:.3g}) exceeds {_ROUNDING_LIMIT:g} of its variation over the kernel "
-            f"support ({variation[i]:.3g}); use a larger h, smaller y, or method 'closed' "
-            f"(Gaussian, polynomial fields)")
+            f"`y` = {float(y[i])!r} is too far from the wall for `h` = {h!r}: a double resolves offsets "
+            f"of {np.finfo(float).eps * float(y[i]):.3g} there, more than {_ROUNDING_LIMIT:g} h; "
+            f"use a larger h, smaller y, or method 'closed' (Gaussian, polynomial fields)")
 
 
 def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol=1e-10, order=None):
@@ -167,7 +160,7 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     ------
     InputError
         If `h` is not in [1e-50, 1e50], any `y` is negative, above 1e50 or not
-        finite, `Uw` is not 0 or of magnitude in [1e-50, 1e50], an id, `method`, `tol` or `order` is invalid, ``closed`` is
+        finite, `Uw` is not finite or above 1e50 in magnitude, an id, `method`, `tol` or `order` is invalid, ``closed`` is
         asked for where no closed form exists, or `wall` is ``takeda`` with slip
         (f(0) != Uw) at y = 0.
 
@@ -197,7 +190,9 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     kern = KERNELS.resolve(kernel, "kernel")
     # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
     h = scale("h", h)
-    Uw = magnitude("Uw", Uw)
+    Uw = finite("Uw", Uw)
+    if abs(Uw) > SCALE_RANGE[1]:      # tiny wall velocities are harmless: they enter as f(0) - Uw
+        raise InputError(f"|`Uw`| must be <= {SCALE_RANGE[1]:g}, got {Uw!r}")
     ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
     if ya.size and ya.max() > SCALE_RANGE[1]:
         raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
@@ -220,7 +215,7 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
         return np.empty(ya.shape)
     on_line = isinstance(kern, Gaussian) and method != "polar"
     if flat.size and not (method == "closed" or (method == "auto" and has_closed)):
-        _check_resolvable(field, kern, h, flat, Uw)
+        _check_resolvable(h, flat)
 
     def gauss(n):
         if on_line:
