@@ -44,8 +44,8 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def check_writable(out) -> Path:
-    """Create `out` (and ``out/results``) and prove a file can be written there.
+def check_writable(out, sub: str = "results") -> Path:
+    """Create `out` (and ``out/<sub>``; ``sub=""``: `out` alone) and prove a file can be written there.
 
     Called before any computation, so that a typo in ``--out`` costs nothing.
 
@@ -56,9 +56,10 @@ def check_writable(out) -> Path:
         file, no permission, read-only file system, ...).
     """
     out = Path(out)
+    target = out / sub if sub else out
     try:
-        (out / "results").mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=out / "results", prefix=".probe-")
+        target.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=target, prefix=".probe-")
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:

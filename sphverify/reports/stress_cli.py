@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kernels import KERNELS
-from .store import atomic_write_text
+from .store import atomic_write_text, check_writable
 
 __all__ = ["add_stress_parser", "run_stress", "stress_report", "STRESS_LEVELS", "stability_figure",
            "disorder_figure", "few_neighbours_figure", "stability_markdown"]
@@ -156,7 +156,7 @@ def stress_report(out, *, level="quick", disorder=True, solvers=("rows", "partic
     for s in solvers:
         if s not in ("rows", "particles"):
             raise InputError(f"unknown solver {s!r}; valid: rows, particles")
-    out = _check_writable(out)
+    out = check_writable(out, sub="")
     (out / "stability").mkdir(exist_ok=True)
     fig_dir = out / "figures"
     fig_dir.mkdir(exist_ok=True)
@@ -204,23 +204,6 @@ def stress_report(out, *, level="quick", disorder=True, solvers=("rows", "partic
     atomic_write_text(md_path, _markdown(data, [p.relative_to(out) for p in figures]))
     data["files"] = {"json": json_path, "markdown": md_path, "figures": figures}
     return data
-
-
-def _check_writable(out) -> Path:
-    """Create `out` and prove a file can be written there (before any computation)."""
-    import os
-    import tempfile
-
-    out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=out, prefix=".probe-")
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise InputError(f"output directory `--out` {str(out)!r} cannot be written: "
-                         f"{exc.strerror or exc}") from None
-    return out
 
 
 def _json_default(v):
