@@ -29,11 +29,18 @@ MAX_STEPS = 10_000_000
 
 
 def _choose_solver(solver, scene):
-    """``solver`` with ``auto`` resolved: rows when the scene's physics is row-reducible."""
-    if solver != "auto":
-        return solver
+    """``solver`` with ``auto`` resolved: rows when the scene's physics is row-reducible.
+
+    Raises InputError for ``rows`` on a scene whose physics is not row-reducible.
+    """
     physics = getattr(scene, "physics", None)
-    return "rows" if physics is None or physics.row_reducible else "particles"
+    reducible = physics is None or physics.row_reducible
+    if solver == "auto":
+        return "rows" if reducible else "particles"
+    if solver == "rows" and not reducible:
+        raise InputError(f"`solver` 'rows' needs a row-reducible scene (no vertical motion, pressure or "
+                         f"continuity, x-periodic); scene {scene.id!r} is not: use 'particles' or 'auto'")
+    return solver
 
 
 def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,

@@ -144,3 +144,17 @@ def test_phase_stays_in_one_spacing_for_huge_offsets():
     for d in (1e14 + 0.3, -1e14 - 0.7, 1e300, -1e300, 3 * dx, -dx, 0.0, dx * (1 - 1e-16)):
         p = phase(0.0, d, dx)
         assert 0.0 <= p < dx, (d, p)
+
+
+def test_rows_are_refused_for_a_scene_that_is_not_row_reducible():
+    # no solver implements vertical motion yet (Channel refuses it first), so ask the chooser directly
+    from types import SimpleNamespace
+
+    from sphverify.scenes import Physics
+    from sphverify.scenes.simulate import _choose_solver
+
+    moving = SimpleNamespace(id="sloshing", physics=Physics(vertical_motion=True))
+    assert _choose_solver("auto", moving) == "particles"
+    with pytest.raises(InputError, match="row-reducible"):
+        _choose_solver("rows", moving)
+    assert _choose_solver("auto", SimpleNamespace(id="couette", physics=Physics())) == "rows"
