@@ -5,6 +5,8 @@ import mpmath as mp
 import numpy as np
 import pytest
 
+from _independent import U0M_LINEAR_WALL_VALUE
+
 import sphverify
 from sphverify import KERNELS
 
@@ -110,14 +112,7 @@ def test_mvt_and_mcgvt_are_alike_but_not_identical(wall, field, kid):
     assert np.max(np.abs(a - b)) <= 0.5 * wall_err + 1e-12 / h
 
 
-@pytest.mark.parametrize("kid, closed", [
-    ("gaussian", 2 / math.sqrt(math.pi)),
-    ("gaussian3", 4 * (math.sqrt(math.pi) * math.erf(3) / 2 - 3 * math.exp(-9)) / (math.pi * (1 - 10 * math.exp(-9)))),
-    ("wendland-c2", 14 / (3 * math.pi)),
-    ("wendland-c4", 16 / (3 * math.pi)),
-    ("cubic-spline", 30 / (7 * math.pi)),
-    ("quintic-spline", 840 / (239 * math.pi)),
-])
+@pytest.mark.parametrize("kid, closed", sorted(U0M_LINEAR_WALL_VALUE.items()))
 def test_u0m_linear_wall_value_closed_forms_of_the_readme_table(kid, closed):
     got = sphverify.laplacian("linear", "gp-u0m", "mvt", kid, 1.0, [0.0])[0]
     assert abs(got - closed) < 1e-13

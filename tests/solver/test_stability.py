@@ -1,11 +1,11 @@
 """Stability bound of the explicit step from the eigenvalues of the discrete operator."""
-import itertools
 
 import numpy as np
 import pytest
 
+from _independent import bulk_symbol_bound
+
 from sphverify.errors import DivergedError
-from sphverify.kernels import KERNELS
 from sphverify.solver.discrete import Channel
 from sphverify.scenes.simulate import simulate
 from sphverify.solver.stability import stability_bound
@@ -13,28 +13,10 @@ from sphverify.solver.stability import stability_bound
 H = 0.1
 
 
-def bulk_symbol_bound(op, kernel_id, ratio):
-    """2 / (h^2 max_k |lambda(k)|) on the infinite lattice, lambda(k) = c V sum w (1 - cos k.r)."""
-    k = KERNELS.resolve(kernel_id)
-    h, dx = 1.0, ratio
-    M = int(k.support / ratio) + 1
-    m, n = np.meshgrid(np.arange(-M, M + 1), np.arange(-M, M + 1), indexing="ij")
-    m, n = m.ravel(), n.ravel()
-    r = np.hypot(m * dx, n * dx)
-    keep = (m * m + n * n > 0) & (r < k.support * h * (1 - 1e-10))
-    m, n, r = m[keep], n[keep], r[keep]
-    w = k.f(r, h) * (1.0 if op == "mvt" else (m * dx) ** 2 / r**2)
-    c = 2.0 if op == "mvt" else 8.0
-    kk = np.linspace(0, np.pi / dx, 81)
-    lam = max(abs(c * dx * dx * np.sum(w * (1 - np.cos(kx * m * dx + ky * n * dx))))
-              for kx, ky in itertools.product(kk, kk))
-    return 2.0 / (h * h * lam)
-
-
 @pytest.mark.parametrize("op, lo, hi", [("mvt", 0.49, 0.51), ("mcgvt", 0.19, 0.21)])
 def test_bound_of_mirror_walls_is_the_bulk_symbol_bound(op, lo, hi):
     # the issue: about 0.5 for MVT with gaussian3 at dx/h = 0.5
-    bulk = bulk_symbol_bound(op, "gaussian3", 0.5)
+    bulk = bulk_symbol_bound(op, "gaussian3", 0.5, n_k=81)
     assert lo < bulk < hi
     for wall in ("gp-asm", "gp-u0m", "ffp"):
         b = stability_bound(Channel(wall, op, "gaussian3", H, 0.5)).dt_factor_max

@@ -11,12 +11,13 @@ Tolerances (stated once, used below):
   from row to row, so the measured limit may exceed the frozen bound (it is only sufficient):
   SHEAR_GAIN bounds that excess where it was measured (MCGVT on Couette: +13 %).
 """
-import itertools
 import json
 import math
 
 import numpy as np
 import pytest
+
+from _independent import bulk_symbol_bound
 
 from sphverify.kernels import KERNELS
 from sphverify.scenes import SCENES
@@ -30,29 +31,6 @@ H = 0.1
 
 
 # ---------------------------------------------------------------------------------------- estimates
-def bulk_symbol_bound(op, kernel_id, ratio, kx_only=None):
-    """2 / (h^2 max |lambda(k)|) on the infinite lattice from the kernel's own f(r) (no solver code).
-
-    lambda(k) = c V sum_{(m,n) != 0} w(m dx, n dx) (1 - cos(kx m dx + ky n dx)), w = (1/r) dW/dr
-    (times e_x^2 for MCGVT); `kx_only` fixes kx (0: row modes).
-    """
-    k = KERNELS.resolve(kernel_id)
-    h, dx = 1.0, ratio
-    M = int(k.support / ratio) + 1
-    m, n = np.meshgrid(np.arange(-M, M + 1), np.arange(-M, M + 1), indexing="ij")
-    m, n = m.ravel(), n.ravel()
-    r = np.hypot(m * dx, n * dx)
-    keep = (m * m + n * n > 0) & (r < k.support * h * (1 - 1e-10))
-    m, n, r = m[keep], n[keep], r[keep]
-    w = k.f(r, h) * (1.0 if op == "mvt" else (m * dx) ** 2 / r**2)
-    c = 2.0 if op == "mvt" else 8.0
-    kk = np.linspace(0, np.pi / dx, 121)
-    kxs = kk if kx_only is None else [kx_only]
-    lam = max(abs(c * dx * dx * np.sum(w * (1 - np.cos(kx * m * dx + ky * n * dx))))
-              for kx, ky in itertools.product(kxs, kk))
-    return 2.0 / (h * h * lam)
-
-
 @pytest.mark.parametrize("wall, op", [("gp-asm", "mvt"), ("takeda", "mcgvt"), ("ffp", "mcgvt"),
                                       ("gp-u0m", "mvt")])
 def test_probed_operator_equals_the_weight_table(wall, op):

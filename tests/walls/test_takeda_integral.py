@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 from numba import njit
 
+from _independent import U0M_LINEAR_WALL_VALUE
+
 import sphverify
 from sphverify.errors import InputError
 from sphverify.fields import Polynomial, Sine
@@ -118,14 +120,7 @@ def test_gaussian3_mvt_closed_form():
     assert np.all(np.abs(got / (np.array(want) * _scale("mvt", "gaussian3")) - 1) < 1e-12)
 
 
-@pytest.mark.parametrize("kern, closed", [
-    ("gaussian", 2 / math.sqrt(math.pi)),
-    ("gaussian3", 4 * (math.sqrt(math.pi) * math.erf(3) / 2 - 3 * math.exp(-9)) / (math.pi * (1 - 10 * math.exp(-9)))),
-    ("wendland-c2", 14 / (3 * math.pi)),
-    ("wendland-c4", 16 / (3 * math.pi)),
-    ("cubic-spline", 30 / (7 * math.pi)),
-    ("quintic-spline", 840 / (239 * math.pi)),
-])
+@pytest.mark.parametrize("kern, closed", sorted(U0M_LINEAR_WALL_VALUE.items()))
 def test_limit_at_the_wall_is_minus_the_u0m_wall_value(kern, closed):
     # d -> 0: h d kappa -> c sigma_2 Theta(1) int_0^R w'(q) q dq = -4 sigma_2 int_0^R w dq (MVT),
     # the U0M linear wall value of the README (4/3 of it for MCGVT); the error is O((d/h)^2)
