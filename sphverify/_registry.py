@@ -1,15 +1,20 @@
 """One registry per model family; ``resolve`` turns a public id into a model."""
 from __future__ import annotations
 
-from typing import Generic, TypeVar
+from typing import Callable, Generic, TypeVar
 
-from .errors import InputError
+from ._validate import choice
 
 T = TypeVar("T")
 
 
 class Registry(Generic[T]):
-    """Models of one family by id; ``resolve`` is the only way in."""
+    """Models of one family by id; ``resolve`` is the only way in.
+
+    Every model carries ``id`` (the public word) and ``label`` (its display name in
+    tables and figures). ``where`` filters select a sub-family, e.g. the walls a
+    solver accepts: ``WALLS.ids(where=lambda w: w.discrete)``.
+    """
 
     def __init__(self, family: str, base: type):
         self.family = family
@@ -21,20 +26,29 @@ class Registry(Generic[T]):
             raise ValueError(f"{self.family} id {model.id!r} is already registered")
         return model
 
-    def ids(self) -> list[str]:
-        return sorted(self._by_id)
+    def ids(self, where: Callable[[T], bool] | None = None) -> list[str]:
+        """Sorted ids, of the models for which `where` is true when it is given."""
+        return sorted(k for k, m in self._by_id.items() if where is None or where(m))
 
-    def resolve(self, spec: "str | T", name: str | None = None) -> T:
+    def resolve(self, spec: "str | T", name: str | None = None, *,
+                where: Callable[[T], bool] | None = None) -> T:
+        """The model of id `spec` (or `spec` itself if it is a model).
+
+        Raises InputError naming the argument `name` (default: the family) and listing the
+        valid ids (those passing `where`) for an unknown id or a model `where` refuses, and
+        TypeError for anything that is neither an id nor a model of the family.
+        """
         arg = name or self.family
         if isinstance(spec, str):
-            if spec not in self._by_id:
-                raise InputError(
-                    f"unknown {self.family} {spec!r} for `{arg}`; valid: {', '.join(self.ids())}")
-            return self._by_id[spec]
-        if isinstance(spec, self.base):
-            return spec
-        raise TypeError(f"`{arg}` must be a {self.family} id ({', '.join(self.ids())}) "
-                        f"or a {self.base.__name__}, got {type(spec).__name__}")
+            model = self._by_id[choice(arg, spec, self.ids(where), what=self.family)]
+        elif isinstance(spec, self.base):
+            model = spec
+        else:
+            raise TypeError(f"`{arg}` must be a {self.family} id ({', '.join(self.ids(where))}) "
+                            f"or a {self.base.__name__}, got {type(spec).__name__}")
+        if where is not None and not where(model):
+            choice(arg, getattr(model, "id", repr(model)), self.ids(where), what=self.family)
+        return model
 
     def __iter__(self):
         return (self._by_id[k] for k in self.ids())

@@ -7,7 +7,7 @@ import numpy as np
 
 from .errors import DivergedError, InputError
 
-__all__ = ["positive", "finite", "scale", "magnitude", "flag", "nonnegative_array", "finite_array",
+__all__ = ["choice", "positive", "finite", "scale", "magnitude", "flag", "nonnegative_array", "finite_array",
            "finite_sequence", "check_finite_result", "SCALE_RANGE"]
 
 #: Allowed magnitudes of the dimensional inputs of the scenes and solvers (lengths, velocities,
@@ -21,6 +21,33 @@ def _show(value) -> str:
     """repr of `value`, cut to 60 characters (a huge int would fill the message)."""
     s = repr(value)
     return s if len(s) <= 60 else s[:57] + "..."
+
+
+def choice(name: str, value, allowed, *, what: str | None = None) -> str:
+    """`value` if it is one of the strings `allowed`; the one check of every string option.
+
+    Parameters
+    ----------
+    name : str
+        The argument as the signature (or the command line) spells it: ``"solver"``, ``"--level"``.
+    value
+        What the caller passed.
+    allowed : iterable of str
+        The valid values, in the order the message lists them (a registry's ``ids()``).
+    what : str, optional
+        The kind of thing in the message ("unknown `what` ..."); default `name` without dashes.
+
+    Raises
+    ------
+    InputError
+        ``unknown <what> <value> for `<name>`; valid: a, b, c`` when `value` is not in `allowed`
+        (a non-string included).
+    """
+    allowed = tuple(allowed)
+    if isinstance(value, str) and value in allowed:
+        return value
+    what = what or name.lstrip("-")
+    raise InputError(f"unknown {what} {_show(value)} for `{name}`; valid: {', '.join(allowed)}")
 
 
 def finite(name: str, value) -> float:

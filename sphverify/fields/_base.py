@@ -43,6 +43,7 @@ class Field:
     """
 
     id = "field"
+    label = "field"
 
     def __init__(self, poly=(0.0,), sines=()):
         poly = np.atleast_1d(np.asarray(poly, dtype=float))

@@ -13,6 +13,7 @@ class Polynomial(Field):
     r"""General polynomial :math:`f(y) = \sum_k c_k y^k` (coefficients in increasing powers)."""
 
     id = "polynomial"
+    label = "polynomial"
 
     def __init__(self, coefficients=(0.0, 1.0)):
         super().__init__(poly=coefficients)
@@ -22,6 +23,7 @@ class Linear(Polynomial):
     r"""Linear shear :math:`f = a\,y + b`; the paper's field is a = 1, b = 0 (f'' = 0)."""
 
     id = "linear"
+    label = "u = y"
 
     def __init__(self, slope=1.0, offset=0.0):
         super().__init__((finite("offset", offset), finite("slope", slope)))
@@ -31,6 +33,7 @@ class Quadratic(Polynomial):
     r""":math:`f = c\,y^2/2` with c = 1 by default, so f'' = c (the paper's field)."""
 
     id = "quadratic"
+    label = "u = y²/2"
 
     def __init__(self, curvature=1.0):
         super().__init__((0.0, 0.0, 0.5 * finite("curvature", curvature)))
@@ -43,6 +46,7 @@ class Couette(Polynomial):
     """
 
     id = "couette"
+    label = "Couette profile"
 
     def __init__(self, U_top=1.0, B=1.0):
         self.U_top, self.B = finite("U_top", U_top), positive("B", B)
@@ -58,6 +62,7 @@ class Poiseuille(Polynomial):
     """
 
     id = "poiseuille"
+    label = "Poiseuille profile"
 
     def __init__(self, G=1.0, nu=None, B=1.0, Re=10.0):
         self.G, self.B = finite("G", G), positive("B", B)

@@ -17,7 +17,7 @@ class Kernel:
               \\frac{dW}{ds} = \\frac{\\sigma_d}{h^{d+1}} w'(s/h), \\qquad
               \\frac{1}{s}\\frac{dW}{ds} = \\frac{\\sigma_d}{h^{d+2}} \\frac{w'(q)}{q}.
 
-    Subclasses set ``id``, ``support`` (radius in units of h, ``inf`` when
+    Subclasses set ``id``, ``label`` (display name), ``support`` (radius in units of h, ``inf`` when
     unbounded), ``breakpoints`` (radii in units of h where ``w`` changes its
     polynomial piece, support edge excluded), ``sigma`` (dict d -> sigma_d)
     and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_q``
@@ -29,6 +29,7 @@ class Kernel:
     """
 
     id: str = ""
+    label: str = ""
     support: float = np.inf
     breakpoints: tuple = ()
     sigma: dict = {}

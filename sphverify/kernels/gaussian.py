@@ -58,6 +58,7 @@ class Gaussian(Kernel):
     """
 
     id = "gaussian"
+    label = "Gaussian"
     support = math.inf
     breakpoints = ()
     sigma = {1: 1.0 / math.sqrt(math.pi), 2: 1.0 / math.pi, 3: math.pi ** -1.5}
@@ -79,6 +80,7 @@ class Gaussian3(Kernel):
     """
 
     id = "gaussian3"
+    label = "Gaussian cut at 3h"
     support = 3.0
     breakpoints = ()
     sigma = {

@@ -79,6 +79,7 @@ class CubicSpline(Kernel):
     """
 
     id = "cubic-spline"
+    label = "cubic spline"
     support = 2.0
     breakpoints = (1.0,)
     sigma = {1: 2.0 / 3.0, 2: 10.0 / (7.0 * math.pi), 3: 1.0 / math.pi}
@@ -93,6 +94,7 @@ class QuinticSpline(Kernel):
     """
 
     id = "quintic-spline"
+    label = "quintic spline"
     support = 3.0
     breakpoints = (1.0, 2.0)
     sigma = {1: 1.0 / 120.0, 2: 7.0 / (478.0 * math.pi), 3: 1.0 / (120.0 * math.pi)}

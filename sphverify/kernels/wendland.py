@@ -60,6 +60,7 @@ class WendlandC2(Kernel):
     """
 
     id = "wendland-c2"
+    label = "Wendland C2"
     support = 2.0
     breakpoints = ()
     sigma = {1: 0.75, 2: 7.0 / (4.0 * math.pi), 3: 21.0 / (16.0 * math.pi)}
@@ -75,6 +76,7 @@ class WendlandC4(Kernel):
     """
 
     id = "wendland-c4"
+    label = "Wendland C4"
     support = 2.0
     breakpoints = ()
     sigma = {1: 9.0 / 32.0, 2: 3.0 / (4.0 * math.pi), 3: 165.0 / (256.0 * math.pi)}

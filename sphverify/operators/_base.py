@@ -8,6 +8,7 @@ class Operator:
     """A viscous operator; ``code`` selects its pair term in compiled loops."""
 
     id = ""
+    label = ""
     code = -1
 
     def prefactor(self, dim: int = 2) -> float:
@@ -30,6 +31,7 @@ class MVT(Operator):
     """
 
     id = "mvt"
+    label = "MVT"
     code = _jit.MVT
 
 
@@ -47,4 +49,5 @@ class MCGVT(Operator):
     """
 
     id = "mcgvt"
+    label = "MCGVT"
     code = _jit.MCGVT

@@ -24,7 +24,8 @@ from .document import ClaimRow, FigureEntry, ReportData, TimingRow
 from .html import render_html
 from .markdown import render_markdown
 from .runner import RunSummary, run_cases
-from .store import ResultStore, atomic_write_text, check_writable
+from .._io import atomic_write_text, check_writable
+from .store import ResultStore
 from .studies import STUDIES
 
 __all__ = ["reproduce", "Reproduction", "DEFAULT_OUT", "CLAIMS"]

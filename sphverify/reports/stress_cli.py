@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kernels import KERNELS
-from .store import atomic_write_text, check_writable
+from .._io import atomic_write_text, check_writable
 
 __all__ = ["add_stress_parser", "run_stress", "stress_report", "STRESS_LEVELS", "stability_figure",
            "disorder_figure", "few_neighbours_figure", "stability_markdown"]

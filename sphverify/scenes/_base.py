@@ -35,6 +35,7 @@ class Scene:
     """
 
     id = ""
+    label = ""
     U_bottom = 0.0
     U_top = 0.0
     G = 0.0

@@ -47,6 +47,7 @@ class CouetteScene(Scene):
     """
 
     id = "couette"
+    label = "Couette"
     tol_stop = 1e-5
 
     def __init__(self, Uw=1.0, B=1.0, L=2.0, Re=32.0):

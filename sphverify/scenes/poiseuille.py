@@ -61,6 +61,7 @@ class PoiseuilleScene(Scene):
     """
 
     id = "poiseuille"
+    label = "Poiseuille"
     tol_stop = 1e-6
 
     def __init__(self, G=1.0, B=1.0, L=2.0, Re=10.0):

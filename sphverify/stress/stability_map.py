@@ -53,7 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..reports.store import atomic_write_text
+from .._io import atomic_write_text
 from ..scenes import SCENES
 from ..scenes.simulate import simulate
 from ..solver.discrete import Channel

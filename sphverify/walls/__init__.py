@@ -7,8 +7,13 @@ from .gp_u0m import GPU0M
 from .none import NoWall
 from .takeda import Takeda
 
-__all__ = ["WALLS", "Wall", "FFP", "GPASM", "GPU0M", "NoWall", "Takeda"]
+__all__ = ["WALLS", "is_discrete", "Wall", "FFP", "GPASM", "GPU0M", "NoWall", "Takeda"]
 
 WALLS: Registry[Wall] = Registry("wall", Wall)
 for _cls in (GPASM, GPU0M, FFP, Takeda, NoWall):
     WALLS.register(_cls())
+
+
+def is_discrete(wall: Wall) -> bool:
+    """Registry filter: the walls the particle and row solvers accept (``WALLS.ids(where=is_discrete)``)."""
+    return wall.discrete

@@ -11,14 +11,17 @@ __all__ = ["Wall"]
 class Wall:
     """Extends a tangential field f to y' < 0 for an evaluation point at height y.
 
-    Subclasses set ``id`` and the private ``code`` of the compiled extension
-    (``walls/_jit.py`` holds every formula). ``per_point`` is True when the
-    extension depends on the evaluation point (Takeda).
+    Subclasses set ``id``, ``label`` (display name) and the private ``code`` of the
+    compiled extension (``walls/_jit.py`` holds every formula). ``per_point`` is True
+    when the extension depends on the evaluation point (Takeda); ``discrete`` is False
+    for a model with no particle form (``none``), which the solvers refuse.
     """
 
     id = ""
+    label = ""
     code = -1
     per_point = False
+    discrete = True
 
     def extension(self, field, y, yp, Uw=0.0):
         r"""Extended velocity :math:`\tilde u(y')` at heights `yp` < 0 seen from `y`.

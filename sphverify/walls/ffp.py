@@ -16,6 +16,7 @@ class FFP(Wall):
     """
 
     id = "ffp"
+    label = "FFP"
     code = _jit.FFP
 
     def extension_polynomial(self, field, y, Uw=0.0):

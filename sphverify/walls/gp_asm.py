@@ -15,6 +15,7 @@ class GPASM(Wall):
     """
 
     id = "gp-asm"
+    label = "GP-ASM"
     code = _jit.GP_ASM
 
     def extension_polynomial(self, field, y, Uw=0.0):

@@ -10,6 +10,8 @@ class NoWall(Wall):
     """No wall: the field's own formula continued to y' < 0 (the bulk reference)."""
 
     id = "none"
+    label = "no wall"
+    discrete = False
     code = _jit.NONE
 
     def extension_polynomial(self, field, y, Uw=0.0):

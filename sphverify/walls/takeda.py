@@ -21,6 +21,7 @@ class Takeda(Wall):
     """
 
     id = "takeda"
+    label = "Takeda"
     code = _jit.TAKEDA
     per_point = True
 

@@ -7,7 +7,8 @@ import pytest
 import sphverify
 from sphverify import InputError
 from sphverify.reports.cases import Case, LEVELS, continuous_cases, profile_case
-from sphverify.reports.store import ResultStore, atomic_write_text, check_writable
+from sphverify._io import atomic_write_text, check_writable
+from sphverify.reports.store import ResultStore
 
 
 def test_key_is_independent_of_argument_order_and_depends_on_every_parameter():
