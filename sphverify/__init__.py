@@ -18,7 +18,7 @@ _EXPORTS = {
     "OPERATORS": "sphverify.operators",
     "WALLS": "sphverify.walls",
     # discrete level
-    "simulate": "sphverify.scenes.simulate",
+    "simulate": "sphverify.solver.simulate",
     "SCENES": "sphverify.scenes",
     # verification layer
     "assert_converges": "sphverify.verification.asserts",
@@ -40,8 +40,8 @@ _EXPORTS = {
     "ErrorNorms": "sphverify.verification.norms",
 }
 
-_SUBMODULES = ("fields", "kernels", "walls", "operators", "solver", "scenes", "verification",
-               "convergence", "reports")
+_SUBMODULES = ("fields", "kernels", "walls", "operators", "scenes", "solver", "verification",
+               "experiments", "reports")
 
 __all__ = sorted(_EXPORTS) + ["InputError", "DivergedError", "SphverifyWarning", "__version__"]
 

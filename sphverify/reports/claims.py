@@ -16,7 +16,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..convergence import observed_order
+from ..verification.convergence import observed_order
 from .cases import KERNEL, OPERATORS_STUDIED, profile_case
 
 __all__ = ["Claim", "Outcome", "NotRun", "evaluate", "CONTINUOUS_CLAIMS", "AGREES", "DISAGREES",

@@ -16,7 +16,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..convergence import error_norms, observed_order
+from ..verification.convergence import observed_order
+from ..verification.norms import error_norms
 from .cases import OPERATORS_STUDIED, SLIP_UW, profile_case, slip_case
 
 __all__ = ["profile_figure", "norms_figure", "takeda_figure", "norm_table", "couette_energy_figure",

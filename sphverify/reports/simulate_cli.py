@@ -7,7 +7,7 @@ from ..kernels import KERNELS
 from ..operators import OPERATORS
 from ..scenes import SCENES
 from ..walls import WALLS
-from ..scenes.simulate import STARTS, simulate
+from ..solver.simulate import STARTS, simulate
 from ..solver.state import SOLVERS, TAKEDA_FORMS
 
 __all__ = ["add_simulate_parser", "run_simulate"]

@@ -58,11 +58,11 @@ _MAX_SAMPLES = 2000
 
 
 def solver_available() -> bool:
-    """True if ``sphverify.scenes.simulate`` exists and is callable (the solver may be absent)."""
+    """True if ``sphverify.solver.simulate`` exists and is callable (the solver may be absent)."""
     if importlib.util.find_spec("sphverify.scenes") is None:
         return False
     try:
-        module = importlib.import_module("sphverify.scenes.simulate")
+        module = importlib.import_module("sphverify.solver.simulate")
     except Exception:  # a half-written solver is "not available", not a crash of the report
         return False
     return callable(getattr(module, "simulate", None))
@@ -81,7 +81,7 @@ def _thin(n: int) -> np.ndarray:
 
 def run_case(p: dict) -> dict:
     """One channel run; the JSON result keeps dev(t), the final profile and the run's cost."""
-    from ..scenes.simulate import simulate
+    from ..solver.simulate import simulate
 
     r = simulate(p["scene"], p["wall"], p["operator"], kernel=p["kernel"], h=p["h"],
                  dx_over_h=p["dx_over_h"], start="steady", t_end=p["t_end"])
@@ -171,7 +171,7 @@ def _couette_exact_with(cases_of):
 
 
 def _couette_slope(get, plan):
-    from ..convergence import observed_order
+    from ..verification.convergence import observed_order
 
     cases = couette_cases(plan, ("gp-u0m",))
     h = np.array([c.p["h"] for c in cases])

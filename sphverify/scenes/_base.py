@@ -7,7 +7,7 @@ import numpy as np
 
 from .._validate import finite, positive
 from ..errors import InputError
-from ..solver.lattice import lattice_rows
+from ._lattice import lattice_rows
 from .physics import Physics
 
 __all__ = ["Scene", "lattice_rows", "TRANSIENT_METHODS"]

@@ -1,8 +1,8 @@
 """The numba channel solver (x-periodic plane Couette and Poiseuille flows).
 
-Modules: ``lattice`` (particles, cells), ``discrete`` (the discrete Laplacian),
-``stability`` (the explicit-step bound), ``result``. The time-stepping façade
-``sphverify.simulate`` resolves scenes, so it lives one layer up, in
-``sphverify.scenes.simulate``. Nothing is imported here, so that
-``sphverify.scenes`` can use ``solver.lattice`` without a cycle.
+Modules: ``simulate`` (the time-stepping façade ``sphverify.simulate``: checks, plan, run,
+result), ``lattice`` (particles, cells), ``discrete`` (the discrete Laplacian), ``state``
+(the particle and row states), ``stability`` (the explicit-step bound), ``result``. The
+solver sits above ``scenes``: it resolves a scene and reads its exact solutions. Nothing is
+imported here, so that importing one module does not compile the others.
 """

@@ -8,10 +8,11 @@ import numpy as np
 
 from .._validate import positive, scale
 from ..errors import InputError
+from ..scenes._lattice import lattice_rows
 from ._viscous_jit import EDGE_RTOL
 from ._walls_jit import BOTTOM, TOP
 
-__all__ = ["Lattice", "UNBOUNDED_CUTOFF", "MAX_PARTICLES", "lattice_rows"]
+__all__ = ["Lattice", "UNBOUNDED_CUTOFF", "MAX_PARTICLES"]
 
 #: Interaction radius, in units of h, of kernels with unbounded support (the
 #: Gaussian): w'(q)/q = -2 e^{-q^2} is 4.6e-16 at q = 6, below double rounding
@@ -22,21 +23,6 @@ UNBOUNDED_CUTOFF = 6.0
 #: dx/h = 0.5 on the paper's L = 2B, some 1 GB of solver arrays; beyond it the run
 #: (steps ~ 1/h^2 on top) would not finish, so the lattice is refused instead of allocated.
 MAX_PARTICLES = 4_000_000
-
-
-def lattice_rows(B: float, dx: float, *, rtol: float = 1e-9) -> int:
-    """Number of lattice rows ``B / dx``, checked to be an integer within `rtol`.
-
-    Raises
-    ------
-    InputError
-        If ``B / dx`` is not within ``rtol`` (relative) of a positive integer.
-    """
-    ratio = positive("B", B) / positive("dx", dx)
-    n = round(ratio)
-    if n < 1 or abs(ratio - n) > rtol * ratio:
-        raise InputError(f"`B/dx` must be a positive integer (within {rtol:g}), got {ratio!r}")
-    return int(n)
 
 
 @dataclass(frozen=True)

@@ -55,7 +55,7 @@ import numpy as np
 from ..errors import InputError
 from .._io import atomic_write_text
 from ..scenes import SCENES
-from ..scenes.simulate import simulate
+from ..solver.simulate import simulate
 from ..solver.discrete import Channel
 from ..solver.stability import row_stability_bound, shear_shifts, stability_bound
 

@@ -151,9 +151,9 @@ def test_reproduce_with_a_solver_runs_decides_and_draws_the_solver_study(
     from sphverify.reports import discrete_cases as dc
     from sphverify.reports.reproduce import reproduce
 
-    fake = ModuleType("sphverify.scenes.simulate")
+    fake = ModuleType("sphverify.solver.simulate")
     fake.simulate = _fake_simulate
-    monkeypatch.setitem(sys.modules, "sphverify.scenes.simulate", fake)
+    monkeypatch.setitem(sys.modules, "sphverify.solver.simulate", fake)
     # the lattice sums are real (they are cheap): a tiny dx/h ladder keeps the test fast
     monkeypatch.setitem(dc._SETTINGS, "quick", {"dx_over_h": (0.5, 0.25),
                                                 "kernels": ("gaussian3", "gaussian")})

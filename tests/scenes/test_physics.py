@@ -6,7 +6,7 @@ import pytest
 
 from sphverify.errors import InputError
 from sphverify.scenes import PARTICLE_SOLVER, SCENES, CouetteScene, Physics, PoiseuilleScene, Scene, SolverParts
-from sphverify.scenes.simulate import simulate
+from sphverify import simulate
 
 
 def test_couette_and_poiseuille_declare_their_parts_from_their_parameters():

@@ -8,7 +8,7 @@ exact steady state, E_k read at nu t / B^2 in {0.1, 1, 3}; h in {0.1, 0.05, 0.04
     python tests/solver/test_energy_ladder.py [full]
 
 Orders asserted (derivations in test_ladder.py's docstring), as apparent orders of consecutive
-triples (Celik et al. 2008, ``sphverify.convergence.richardson``), which need no knowledge of the
+triples (Celik et al. 2008, ``sphverify.verification.convergence.richardson``), which need no knowledge of the
 h-independent limit at fixed dx/h (the operator's bulk bias; for MCGVT it also depends on the
 lattice's shear, so subtracting the unsheared -2 beta does not work there): Poiseuille GP-U0M
 order 1, GP-ASM and Takeda order 2; Couette GP-U0M order 1 at nu t / B^2 = 0.1; Couette ASM /
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from sphverify import simulate
-from sphverify.convergence import richardson
+from sphverify.verification.convergence import richardson
 from sphverify.scenes import CouetteScene, PoiseuilleScene
 
 QUICK = (0.1, 0.05, 0.025)

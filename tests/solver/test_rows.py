@@ -151,7 +151,7 @@ def test_rows_are_refused_for_a_scene_that_is_not_row_reducible():
     from types import SimpleNamespace
 
     from sphverify.scenes import Physics
-    from sphverify.scenes.simulate import _choose_solver
+    from sphverify.solver.simulate import _choose_solver
 
     moving = SimpleNamespace(id="sloshing", physics=Physics(vertical_motion=True))
     assert _choose_solver("auto", moving) == "particles"

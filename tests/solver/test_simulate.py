@@ -5,7 +5,7 @@ import pytest
 from sphverify.errors import DivergedError, InputError
 from sphverify.scenes import CouetteScene, PoiseuilleScene
 from sphverify.solver.discrete import Channel
-from sphverify.scenes.simulate import simulate
+from sphverify import simulate
 from sphverify.solver.stability import stability_bound
 
 COUETTE, POISEUILLE = CouetteScene(), PoiseuilleScene()

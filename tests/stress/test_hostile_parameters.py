@@ -40,7 +40,7 @@ from hypothesis import strategies as st
 import sphverify
 from sphverify.errors import InputError, SphverifyWarning
 from sphverify.scenes import CouetteScene, PoiseuilleScene
-from sphverify.scenes.simulate import MAX_STEPS
+from sphverify.solver.simulate import MAX_STEPS
 from sphverify.solver.discrete import discrete_laplacian
 from sphverify.solver.lattice import MAX_PARTICLES
 

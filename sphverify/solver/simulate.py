@@ -8,11 +8,11 @@ import numpy as np
 
 from .._validate import finite, finite_sequence, flag, positive
 from ..errors import DivergedError, InputError
-from ..solver.discrete import Channel
-from ..solver.state import SOLVERS, TAKEDA_FORMS, ParticleState, RowState
-from ..solver.result import SimulationResult
-from ..solver.stability import bulk_laplacian_of_quadratic, stability_bound
-from . import SCENES
+from ..scenes import SCENES
+from .discrete import Channel
+from .result import SimulationResult
+from .stability import bulk_laplacian_of_quadratic, stability_bound
+from .state import SOLVERS, TAKEDA_FORMS, ParticleState, RowState
 
 __all__ = ["simulate", "STARTS"]
 
