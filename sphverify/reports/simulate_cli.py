@@ -46,9 +46,9 @@ def add_simulate_parser(sub):
 
 
 def run_simulate(args) -> int:
-    r = simulate(args.scene, args.wall, args.operator, args.kernel, args.h, args.dx_over_h, args.start,
-                 args.t_end, args.dt_factor, eta2=args.eta2, allow_unstable=args.allow_unstable,
-                 solver=args.solver, takeda=args.takeda)
+    r = simulate(args.scene, args.wall, args.operator, kernel=args.kernel, h=args.h, dx_over_h=args.dx_over_h,
+                 start=args.start, t_end=args.t_end, dt_factor=args.dt_factor, eta2=args.eta2,
+                 allow_unstable=args.allow_unstable, solver=args.solver, takeda=args.takeda)
     nu_b2 = SCENES.resolve(args.scene).nu / SCENES.resolve(args.scene).B ** 2
     fixed = {tau: r.energy_at(tau / nu_b2) for tau in (0.1, 1.0, 3.0) if tau / nu_b2 <= r.times[-1]}
     if args.json:

@@ -1,14 +1,21 @@
-"""``simulate``: the paper's channel runs (section V.D-V.E) with the discrete solver."""
+"""``simulate``: the paper's channel runs (section V.D-V.E) with the discrete solver.
+
+One job per function: :func:`_check` turns the arguments into a validated :class:`_Request`,
+:func:`_plan` fixes dt, the step segments, the snapshots and the solver (and refuses runs that
+are too long or unstable), :func:`_run` advances the state, :func:`_result` assembles the
+:class:`~sphverify.solver.result.SimulationResult`.
+"""
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import finite, finite_sequence, flag, positive
+from .._validate import choice, finite, finite_sequence, flag, positive
 from ..errors import DivergedError, InputError
-from ..scenes import SCENES
+from ..scenes import SCENES, Scene
 from .discrete import Channel
 from .result import SimulationResult
 from .stability import bulk_laplacian_of_quadratic, stability_bound
@@ -31,7 +38,21 @@ MAX_STEPS = 10_000_000
 def _choose_solver(solver, scene):
     """``solver`` with ``auto`` resolved: rows when the scene's physics is row-reducible.
 
-    Raises InputError for ``rows`` on a scene whose physics is not row-reducible.
+    Parameters
+    ----------
+    solver : {"auto", "particles", "rows"}
+        The requested solver (already checked to be one of ``SOLVERS``).
+    scene : Scene
+        The scene; its ``physics`` (when it has one) says whether rows suffice.
+
+    Returns
+    -------
+    {"particles", "rows"}
+
+    Raises
+    ------
+    InputError
+        ``rows`` on a scene whose physics is not row-reducible.
     """
     physics = getattr(scene, "physics", None)
     reducible = physics is None or physics.row_reducible
@@ -43,12 +64,197 @@ def _choose_solver(solver, scene):
     return solver
 
 
-def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,
-             dt_factor=0.125, *, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX,
+@dataclass(frozen=True)
+class _Request:
+    """The arguments of :func:`simulate`, checked: ids resolved, numbers validated."""
+
+    scene: Scene
+    channel: Channel
+    dx_over_h: object               # as given (the messages show it)
+    start: str
+    t_end: float | None
+    dt_factor: float
+    tau_max: float
+    allow_unstable: bool
+    save_times: np.ndarray          # sorted
+    solver: str                     # as asked: auto, particles or rows
+    perturbation: float
+    takeda: str
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What the run does: the time step, the segments (steps, stopping tol), the snapshots, the solver."""
+
+    dt: float
+    n_total: int
+    segments: tuple                 # ((steps, tol), ...); tol = 0 runs a fixed number of steps
+    save_steps: tuple               # step index of each snapshot
+    solver: str                     # particles or rows
+
+
+@dataclass(frozen=True)
+class _Run:
+    """What the loop produced."""
+
+    state: object                   # ParticleState or RowState, at the final time
+    energy: np.ndarray              # kinetic energy at steps 0..steps
+    steps: int
+    stopped_by: str
+    snapshot_times: list
+    snapshots: list
+    wall_time: float
+
+
+def _check(scene, wall, operator, *, kernel, h, dx_over_h, start, t_end, dt_factor, eta2, allow_unstable,
+           save_times, tau_max, solver, perturbation, takeda) -> _Request:
+    """The arguments of :func:`simulate` as a :class:`_Request` (ids resolved, numbers checked)."""
+    sc = SCENES.resolve(scene, "scene")
+    choice("start", start, STARTS)
+    choice("solver", solver, SOLVERS)
+    perturbation = finite("perturbation", perturbation)
+    choice("takeda", takeda, TAKEDA_FORMS, what="takeda form")
+    ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2, physics=sc.physics)
+    C = positive("dt_factor", dt_factor)
+    tau_max = positive("tau_max", tau_max)
+    if t_end is not None:
+        t_end = positive("t_end", t_end)
+    allow_unstable = flag("allow_unstable", allow_unstable)
+    saves = np.sort(finite_sequence("save_times", save_times))
+    if takeda != "images" and ch.wall.id != "takeda":
+        raise InputError(f"`takeda` {takeda!r} applies to wall 'takeda' only, not {ch.wall.id!r}")
+    return _Request(scene=sc, channel=ch, dx_over_h=dx_over_h, start=start, t_end=t_end, dt_factor=C,
+                    tau_max=tau_max, allow_unstable=allow_unstable, save_times=saves, solver=solver,
+                    perturbation=perturbation, takeda=takeda)
+
+
+def _plan(req: _Request) -> _Plan:
+    """dt, the step segments and the snapshot steps of `req`; refuses runs too long or unstable."""
+    sc, ch, C, t_end = req.scene, req.channel, req.dt_factor, req.t_end
+    # bound the work before anything runs: the step count is (nu t / B^2) / (C h^2 / B^2), so a
+    # huge nu (with t_end given), a tiny dt_factor or a huge tau_max would never finish
+    dt = C * ch.lattice.h**2 / sc.nu
+    if not dt > 0.0:
+        raise InputError(f"`dt_factor` {C!r} makes dt = C h^2/nu underflow to 0 (h = {ch.lattice.h!r}, "
+                         f"nu = {sc.nu!r})")
+    t_run = t_end if t_end is not None else req.tau_max * sc.B**2 / sc.nu
+    if t_end is not None and not sc.nu * t_end / sc.B**2 >= np.finfo(float).tiny:
+        raise InputError(f"`t_end` {t_end!r} is nu t_end / B^2 = 0 channel times (it underflows); "
+                         f"allowed: nu t_end / B^2 >= {np.finfo(float).tiny:.3g}")
+    if not t_run / dt <= MAX_STEPS:
+        what = "`t_end`" if t_end is not None else "`tau_max`"
+        raise InputError(
+            f"{what} asks for {t_run / dt:.3g} steps of dt = {dt:.3g} (nu t / B^2 = {sc.nu * t_run / sc.B**2:.3g},"
+            f" dt_factor = {C!r}, h = {ch.lattice.h!r}), more than MAX_STEPS = {MAX_STEPS:g}: shorten the run "
+            f"or raise h or dt_factor")
+    if not req.allow_unstable:
+        bound = stability_bound(ch)
+        if C > bound.dt_factor_max:
+            raise InputError(
+                f"`dt_factor` {C!r} exceeds the stability bound {bound.dt_factor_max:.4f} of "
+                f"{ch.operator.id}/{ch.kernel.id}/{ch.wall.id} at dx/h = {req.dx_over_h!r} "
+                f"(max |lambda| h^2 = {bound.lambda_max_h2:.4f}); pass allow_unstable=True to run anyway")
+    saves = req.save_times
+    if saves.size and (saves[0] < 0 or saves[-1] > t_run * (1 + 1e-12)):
+        end = "t_end" if t_end is not None else "tau_max B^2/nu, the latest end of a criterion run"
+        raise InputError(f"`save_times` must lie in [0, {end}] = [0, {t_run!r}]; got "
+                         f"[{saves[0]!r}, {saves[-1]!r}]")
+    solver = _choose_solver(req.solver, sc)
+
+    if t_end is not None:
+        n_total = max(1, int(math.ceil(t_end / dt - 1e-9)))
+        dt = t_end / n_total
+        segments = ((n_total, 0.0),)
+    else:
+        n_total = int(math.ceil(req.tau_max * sc.B**2 / sc.nu / dt))
+        if req.start == "rest":
+            n_min = int(math.ceil(TAU_REST_MIN * sc.B**2 / sc.nu / dt))
+            segments = ((n_min, 0.0), (max(n_total - n_min, 0), sc.tol_stop))
+        else:
+            segments = ((n_total, sc.tol_stop),)
+    return _Plan(dt=dt, n_total=n_total, segments=segments, save_steps=tuple(int(round(s / dt)) for s in saves),
+                 solver=solver)
+
+
+def _run(req: _Request, plan: _Plan) -> _Run:
+    """Build the state of `plan.solver` and advance it through the segments of `plan`."""
+    sc, ch, dt = req.scene, req.channel, plan.dt
+    u_rows = sc.steady(ch.lattice.y_rows) if req.start == "steady" else np.zeros(ch.lattice.ny)
+    state_cls = ParticleState if plan.solver == "particles" else RowState
+    state = state_cls(ch, u_rows, req.perturbation, takeda=req.takeda)
+    e0 = sc.kinetic_energy_exact()
+
+    energy = np.empty(plan.n_total + 1)
+    energy[0] = state.kinetic_energy()
+    save_steps = list(plan.save_steps)
+    snaps, snap_t = [], []
+    uw = (sc.U_bottom, sc.U_top)
+    n_done, stopped_by = 0, "t_end" if req.t_end is not None else "t_max"
+    clock = time.perf_counter()
+
+    def snapshot_until(n):
+        while save_steps and save_steps[0] <= n:
+            save_steps.pop(0)
+            snaps.append(state.row_velocity())
+            snap_t.append(n_done * dt)
+
+    snapshot_until(0)
+    for steps, tol in plan.segments:
+        remaining = steps
+        while remaining > 0:
+            chunk = remaining
+            if save_steps:
+                chunk = min(chunk, max(save_steps[0] - n_done, 1))
+            done, bad_step, bad, stopped = state.advance(chunk, uw, sc.nu, sc.G, dt, e0, tol, sc.nc,
+                                                         energy, n_done)
+            if bad_step >= 0:
+                n = n_done + bad_step
+                raise DivergedError(f"run diverged at step {n} (t = {n * dt:.6g}): "
+                                    f"{state.describe(bad)} got a non-finite velocity")
+            n_done += done
+            remaining -= done
+            snapshot_until(n_done)
+            if stopped:
+                stopped_by = "criterion"
+                break
+        if stopped_by == "criterion":
+            break
+    return _Run(state=state, energy=energy, steps=n_done, stopped_by=stopped_by, snapshot_times=snap_t,
+                snapshots=snaps, wall_time=time.perf_counter() - clock)
+
+
+def _result(req: _Request, plan: _Plan, run: _Run) -> SimulationResult:
+    """The :class:`SimulationResult` of `run`: final state, wall shear and the exact values to compare."""
+    sc, ch, lat, state, n_done, dt = req.scene, req.channel, req.channel.lattice, run.state, run.steps, plan.dt
+    uw = (sc.U_bottom, sc.U_top)
+    t_final = n_done * dt
+    flux = state.wall_flux(uw)
+    shear = (-sc.nu * flux[0] / sc.L, sc.nu * flux[1] / sc.L)
+    if req.start == "steady":
+        u_exact, shear_exact = sc.steady(lat.y_rows), sc.wall_shear_exact()
+    else:
+        u_exact, shear_exact = sc.velocity(lat.y_rows, t_final), sc.wall_shear(t_final)
+    return SimulationResult(
+        scene=sc.id, wall=ch.wall.id, operator=ch.operator.id, kernel=ch.kernel.id, h=lat.h, dx=lat.dx,
+        eta2=ch.eta2, solver=state.solver, times=np.arange(n_done + 1) * dt,
+        kinetic_energy=run.energy[:n_done + 1].copy(), kinetic_energy_exact=sc.kinetic_energy_exact(),
+        kinetic_energy_exact_lattice=sc.kinetic_energy_lattice(lat.dx),
+        y=lat.y_rows, u=state.row_velocity(), u_row_spread=state.row_spread(),
+        u_exact=np.asarray(u_exact, dtype=float),
+        wall_shear=shear, wall_shear_exact=tuple(float(s) for s in shear_exact), steps=n_done,
+        wall_time=run.wall_time, dt=dt, stopped_by=run.stopped_by,
+        bulk_bias=bulk_laplacian_of_quadratic(ch) - 1.0,
+        snapshot_times=np.asarray(run.snapshot_times),
+        snapshots=np.asarray(run.snapshots).reshape(len(run.snapshots), lat.ny))
+
+
+def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,
+             dt_factor=0.125, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX,
              solver="auto", perturbation=0.0, takeda="images"):
     r"""Run the x-periodic channel flow of `scene` with the discrete SPH viscous term.
 
-    Pressure terms removed, v = 0, density 1 (the paper's setting): for each
+    Everything after `operator` is keyword-only. Pressure terms removed, v = 0, density 1
+    (the paper's setting): for each
     fluid particle a, explicit Euler in velocity and then position,
 
     .. math:: u_a^{n+1} = u_a^n + dt\,\bigl(\nu (L u^n)_a + G\bigr), \qquad
@@ -60,8 +266,12 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     Parameters
     ----------
     scene : {"couette", "poiseuille"} or Scene
+        The channel flow and its exact solutions (any id of ``SCENES``, or a Scene).
     wall : {"gp-asm", "gp-u0m", "ffp", "takeda"} or Wall
+        The no-slip wall model at both walls (a wall the solvers accept:
+        ``sphverify.walls.is_discrete``).
     operator : {"mvt", "mcgvt"} or Operator
+        The discrete viscous operator.
     kernel : str or Kernel
         Any kernel id of ``KERNELS`` (default ``gaussian3``, support 3h).
     h : float
@@ -149,121 +359,8 @@ def simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5, s
     >>> r.steps, bool(abs(r.deviation[-1]) < 1e-13)
     (10, True)
     """
-    sc = SCENES.resolve(scene, "scene")
-    if not isinstance(start, str) or start not in STARTS:
-        raise InputError(f"unknown start {start!r}; valid: {', '.join(STARTS)}")
-    if not isinstance(solver, str) or solver not in SOLVERS:
-        raise InputError(f"unknown solver {solver!r}; valid: {', '.join(SOLVERS)}")
-    perturbation = finite("perturbation", perturbation)
-    if not isinstance(takeda, str) or takeda not in TAKEDA_FORMS:
-        raise InputError(f"unknown takeda form {takeda!r}; valid: {', '.join(TAKEDA_FORMS)}")
-    ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2, physics=sc.physics)
-    C = positive("dt_factor", dt_factor)
-    tau_max = positive("tau_max", tau_max)
-    if t_end is not None:
-        t_end = positive("t_end", t_end)
-    allow_unstable = flag("allow_unstable", allow_unstable)
-    # bound the work before anything runs: the step count is (nu t / B^2) / (C h^2 / B^2), so a
-    # huge nu (with t_end given), a tiny dt_factor or a huge tau_max would never finish
-    dt = C * ch.lattice.h**2 / sc.nu
-    if not dt > 0.0:
-        raise InputError(f"`dt_factor` {C!r} makes dt = C h^2/nu underflow to 0 (h = {ch.lattice.h!r}, "
-                         f"nu = {sc.nu!r})")
-    t_run = t_end if t_end is not None else tau_max * sc.B**2 / sc.nu
-    if t_end is not None and not sc.nu * t_end / sc.B**2 >= np.finfo(float).tiny:
-        raise InputError(f"`t_end` {t_end!r} is nu t_end / B^2 = 0 channel times (it underflows); "
-                         f"allowed: nu t_end / B^2 >= {np.finfo(float).tiny:.3g}")
-    if not t_run / dt <= MAX_STEPS:
-        what = "`t_end`" if t_end is not None else "`tau_max`"
-        raise InputError(
-            f"{what} asks for {t_run / dt:.3g} steps of dt = {dt:.3g} (nu t / B^2 = {sc.nu * t_run / sc.B**2:.3g},"
-            f" dt_factor = {C!r}, h = {ch.lattice.h!r}), more than MAX_STEPS = {MAX_STEPS:g}: shorten the run "
-            f"or raise h or dt_factor")
-    if not allow_unstable:
-        bound = stability_bound(ch)
-        if C > bound.dt_factor_max:
-            raise InputError(
-                f"`dt_factor` {C!r} exceeds the stability bound {bound.dt_factor_max:.4f} of "
-                f"{ch.operator.id}/{ch.kernel.id}/{ch.wall.id} at dx/h = {dx_over_h!r} "
-                f"(max |lambda| h^2 = {bound.lambda_max_h2:.4f}); pass allow_unstable=True to run anyway")
-    lat = ch.lattice
-    saves = np.sort(finite_sequence("save_times", save_times))
-    if saves.size and (saves[0] < 0 or saves[-1] > t_run * (1 + 1e-12)):
-        end = "t_end" if t_end is not None else "tau_max B^2/nu, the latest end of a criterion run"
-        raise InputError(f"`save_times` must lie in [0, {end}] = [0, {t_run!r}]; got "
-                         f"[{saves[0]!r}, {saves[-1]!r}]")
-
-    u_rows = sc.steady(lat.y_rows) if start == "steady" else np.zeros(lat.ny)
-    state_cls = ParticleState if _choose_solver(solver, sc) == "particles" else RowState
-    if takeda != "images" and ch.wall.id != "takeda":
-        raise InputError(f"`takeda` {takeda!r} applies to wall 'takeda' only, not {ch.wall.id!r}")
-    state = state_cls(ch, u_rows, perturbation, takeda=takeda)
-    e0 = sc.kinetic_energy_exact()
-
-    # the plan: segments (steps, tol); tol = 0 runs a fixed number of steps
-    if t_end is not None:
-        n_total = max(1, int(math.ceil(t_end / dt - 1e-9)))
-        dt = t_end / n_total
-        plan = [(n_total, 0.0)]
-    else:
-        n_total = int(math.ceil(tau_max * sc.B**2 / sc.nu / dt))
-        if start == "rest":
-            n_min = int(math.ceil(TAU_REST_MIN * sc.B**2 / sc.nu / dt))
-            plan = [(n_min, 0.0), (max(n_total - n_min, 0), sc.tol_stop)]
-        else:
-            plan = [(n_total, sc.tol_stop)]
-    save_steps = [int(round(s / dt)) for s in saves]
-
-    energy = np.empty(n_total + 1)
-    energy[0] = state.kinetic_energy()
-    snaps, snap_t = [], []
-    uw = (sc.U_bottom, sc.U_top)
-    n_done, stopped_by = 0, "t_end" if t_end is not None else "t_max"
-    clock = time.perf_counter()
-
-    def snapshot_until(n):
-        while save_steps and save_steps[0] <= n:
-            save_steps.pop(0)
-            snaps.append(state.row_velocity())
-            snap_t.append(n_done * dt)
-
-    snapshot_until(0)
-    for steps, tol in plan:
-        remaining = steps
-        while remaining > 0:
-            chunk = remaining
-            if save_steps:
-                chunk = min(chunk, max(save_steps[0] - n_done, 1))
-            done, bad_step, bad, stopped = state.advance(chunk, uw, sc.nu, sc.G, dt, e0, tol, sc.nc,
-                                                         energy, n_done)
-            if bad_step >= 0:
-                n = n_done + bad_step
-                raise DivergedError(f"run diverged at step {n} (t = {n * dt:.6g}): "
-                                    f"{state.describe(bad)} got a non-finite velocity")
-            n_done += done
-            remaining -= done
-            snapshot_until(n_done)
-            if stopped:
-                stopped_by = "criterion"
-                break
-        if stopped_by == "criterion":
-            break
-    wall_time = time.perf_counter() - clock
-
-    t_final = n_done * dt
-    flux = state.wall_flux(uw)
-    shear = (-sc.nu * flux[0] / sc.L, sc.nu * flux[1] / sc.L)
-    if start == "steady":
-        u_exact, shear_exact = sc.steady(lat.y_rows), sc.wall_shear_exact()
-    else:
-        u_exact, shear_exact = sc.velocity(lat.y_rows, t_final), sc.wall_shear(t_final)
-    rows_u, spread = state.row_velocity(), state.row_spread()
-    return SimulationResult(
-        scene=sc.id, wall=ch.wall.id, operator=ch.operator.id, kernel=ch.kernel.id, h=lat.h, dx=lat.dx,
-        eta2=ch.eta2, solver=state.solver, times=np.arange(n_done + 1) * dt, kinetic_energy=energy[:n_done + 1].copy(),
-        kinetic_energy_exact=e0, kinetic_energy_exact_lattice=sc.kinetic_energy_lattice(lat.dx),
-        y=lat.y_rows, u=rows_u, u_row_spread=spread, u_exact=np.asarray(u_exact, dtype=float),
-        wall_shear=shear, wall_shear_exact=tuple(float(s) for s in shear_exact), steps=n_done,
-        wall_time=wall_time, dt=dt, stopped_by=stopped_by,
-        bulk_bias=bulk_laplacian_of_quadratic(ch) - 1.0,
-        snapshot_times=np.asarray(snap_t), snapshots=np.asarray(snaps).reshape(len(snaps), lat.ny))
+    req = _check(scene, wall, operator, kernel=kernel, h=h, dx_over_h=dx_over_h, start=start, t_end=t_end,
+                 dt_factor=dt_factor, eta2=eta2, allow_unstable=allow_unstable, save_times=save_times,
+                 tau_max=tau_max, solver=solver, perturbation=perturbation, takeda=takeda)
+    plan = _plan(req)
+    return _result(req, plan, _run(req, plan))

@@ -118,8 +118,9 @@ def stable_run(scene, wall, operator, kernel, h, dx_over_h, dt_factor, *, solver
         t_end = n * c * h * h / sc.nu        # the C/4 reference: 4N steps to the same end time
         with np.errstate(all="ignore"):     # an unstable run may overflow before it turns non-finite
             try:
-                r = simulate(sc, wall, operator, kernel, h, dx_over_h, "steady", t_end, c, eta2=eta2,
-                             allow_unstable=True, solver=solver, perturbation=perturbation * U)
+                r = simulate(sc, wall, operator, kernel=kernel, h=h, dx_over_h=dx_over_h, start="steady",
+                             t_end=t_end, dt_factor=c, eta2=eta2, allow_unstable=True, solver=solver,
+                             perturbation=perturbation * U)
             except FloatingPointError:       # DivergedError: a non-finite velocity
                 return None
         if not (np.all(np.isfinite(r.u)) and math.isfinite(r.u_row_spread)):

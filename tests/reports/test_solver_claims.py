@@ -122,7 +122,7 @@ def test_solver_figures_draw_from_stored_results(available, tmp_path):
     assert plt.get_fignums() == []
 
 
-def _fake_simulate(scene, wall, operator, kernel="gaussian3", h=0.05, dx_over_h=0.5,
+def _fake_simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5,
                    start="steady", t_end=None, dt_factor=0.125):
     """Stand-in for ``sphverify.simulate`` with the paper's qualitative behaviour."""
     from types import SimpleNamespace

@@ -161,6 +161,14 @@ def test_simulate_bad_input_raises(kwargs, match):
         simulate(**args)
 
 
+def test_options_after_the_three_ids_are_keyword_only():
+    # t_end and dt_factor swapped by position would run silently; they must be named
+    with pytest.raises(TypeError, match="positional"):
+        simulate("couette", "gp-asm", "mvt", "gaussian3", H, 0.5, "steady", 0.125, DT_C)
+    with pytest.raises(TypeError, match="positional"):
+        simulate("couette", "gp-asm", "mvt", "gaussian3")
+
+
 def test_unstable_factor_is_accepted_with_allow_unstable():
     r = simulate("couette", "gp-asm", "mvt", h=H, t_end=0.6 * H * H * 32, dt_factor=0.6, allow_unstable=True)
     assert r.steps == 1
