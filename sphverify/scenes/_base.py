@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from .._validate import finite, positive
+from .._validate import choice, finite, positive
 from ..errors import InputError
 from ._lattice import lattice_rows
 from .physics import Physics
@@ -20,6 +20,13 @@ TRANSIENT_METHODS = ("auto", "sine", "erfc")
 _TAU_SWITCH = 0.25
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(64)
+
+
+def _series(method: str, tau: float) -> str:
+    """The series `method` names (``auto``: ``erfc`` below :data:`_TAU_SWITCH`, else ``sine``)."""
+    if method == "auto":
+        return "erfc" if tau < _TAU_SWITCH else "sine"
+    return method
 
 
 class Scene:
@@ -129,18 +136,15 @@ class Scene:
         if t < 0:
             raise InputError(f"`t` must be >= 0, got {t!r}")
         tol = positive("tol", tol)
-        if method not in TRANSIENT_METHODS:
-            raise InputError(f"unknown method {method!r}; valid: {', '.join(TRANSIENT_METHODS)}")
+        choice("method", method, TRANSIENT_METHODS)
         ya = np.asarray(y, dtype=float)
         if not np.all(np.isfinite(ya)) or np.any(ya < 0) or np.any(ya > self.B):
             raise InputError(f"`y` must lie in [0, B] = [0, {self.B}]")
         if t == 0.0:
             return np.where(ya >= self.B, self.U_top, 0.0) * 1.0
         tau = float(self.tau(t))
-        if method == "auto":
-            method = "erfc" if tau < _TAU_SWITCH else "sine"
         eta = ya / self.B
-        if method == "sine":
+        if _series(method, tau) == "sine":
             return self._sine(eta, tau, tol)
         return self._erfc(eta, tau, tol)
 
@@ -152,13 +156,13 @@ class Scene:
         """
         t = positive("t", t)
         tol = positive("tol", tol)
-        if method not in TRANSIENT_METHODS:
-            raise InputError(f"unknown method {method!r}; valid: {', '.join(TRANSIENT_METHODS)}")
+        choice("method", method, TRANSIENT_METHODS)
         tau = float(self.tau(t))
-        if method == "auto":
-            method = "erfc" if tau < _TAU_SWITCH else "sine"
         eta = np.array([0.0, 1.0])
-        d = self._sine_deta(eta, tau, tol) if method == "sine" else self._erfc_deta(eta, tau, tol)
+        if _series(method, tau) == "sine":
+            d = self._sine_deta(eta, tau, tol)
+        else:
+            d = self._erfc_deta(eta, tau, tol)
         return (self.nu * float(d[0]) / self.B, self.nu * float(d[1]) / self.B)
 
     def kinetic_energy(self, t, **kw) -> float:

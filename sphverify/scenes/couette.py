@@ -50,7 +50,7 @@ class CouetteScene(Scene):
     label = "Couette"
     tol_stop = 1e-5
 
-    def __init__(self, Uw=1.0, B=1.0, L=2.0, Re=32.0):
+    def __init__(self, *, Uw=1.0, B=1.0, L=2.0, Re=32.0):
         # magnitudes within SCALE_RANGE: nu = |Uw| B / Re and E0 ~ Uw^2 L B then stay normal doubles
         self.U_top = magnitude("Uw", Uw)
         self.B, self.L, self.Re = scale("B", B), scale("L", L), scale("Re", Re)

@@ -64,7 +64,7 @@ class PoiseuilleScene(Scene):
     label = "Poiseuille"
     tol_stop = 1e-6
 
-    def __init__(self, G=1.0, B=1.0, L=2.0, Re=10.0):
+    def __init__(self, *, G=1.0, B=1.0, L=2.0, Re=10.0):
         # magnitudes within SCALE_RANGE: nu, U0 and E0 ~ U0^2 L B then stay normal doubles
         self.G = scale("G", G)
         self.B, self.L, self.Re = scale("B", B), scale("L", L), scale("Re", Re)

@@ -134,25 +134,69 @@ def _errors_verdict(h, errors) -> Verdict:
     return classify(h, e, 0.0)      # e = |e - 0|: the same classification as for values
 
 
-def check_converges(h, errors, order=2, tol=0.1, *, name="assert_converges", verdict=None) -> Check:
-    """:func:`assert_converges` without raising; `verdict` may pass a classification of values."""
+def check_converges(h, errors, *, order=2, tol=0.1, name="assert_converges", verdict=None) -> Check:
+    """:func:`assert_converges` without raising.
+
+    Parameters
+    ----------
+    h, errors, order, tol
+        As for :func:`assert_converges`.
+    name : str, optional
+        The check's name in its message (the test's or the helper's).
+    verdict : Verdict, optional
+        A classification of the values behind `errors` (``classify(h, values, exact)``): then
+        it is judged instead of the errors, and the message shows the values.
+
+    Returns
+    -------
+    Check
+        ``check.passed`` says whether the assertion holds.
+    """
     order, tol = finite("order", order), _tolerance("tol", tol)
     show = verdict is not None
     verdict = verdict if show else _errors_verdict(h, errors)
     return _order_check(name, verdict, show, order, tol, 1.0, "converges", "order")
 
 
-def check_diverges(h, values, exact, exponent=1, tol=0.05, *, name="assert_diverges",
+def check_diverges(h, values, exact, *, exponent=1, tol=0.05, name="assert_diverges",
                    show_values=True) -> Check:
-    """:func:`assert_diverges` without raising."""
+    """:func:`assert_diverges` without raising.
+
+    Parameters
+    ----------
+    h, values, exact, exponent, tol
+        As for :func:`assert_diverges`.
+    name : str, optional
+        The check's name in its message.
+    show_values : bool, optional
+        Show the values (not only the errors) in the message's table.
+
+    Returns
+    -------
+    Check
+    """
     exponent, tol = finite("exponent", exponent), _tolerance("tol", tol)
     return _order_check(name, classify(h, values, exact), show_values, exponent, tol, -1.0,
                         "diverges", "exponent")
 
 
-def check_stagnates(h, values, exact, tol=1e-2, *, limit=None, name="assert_stagnates",
+def check_stagnates(h, values, exact, *, tol=1e-2, limit=None, name="assert_stagnates",
                     show_values=True) -> Check:
-    """:func:`assert_stagnates` without raising."""
+    """:func:`assert_stagnates` without raising.
+
+    Parameters
+    ----------
+    h, values, exact, tol, limit
+        As for :func:`assert_stagnates`.
+    name : str, optional
+        The check's name in its message.
+    show_values : bool, optional
+        Show the values (not only the errors) in the message's table.
+
+    Returns
+    -------
+    Check
+    """
     tol = _tolerance("tol", tol)
     verdict = classify(h, values, exact)
     if limit is None:
@@ -182,7 +226,7 @@ def _raise_unless(check: Check) -> Check:
     return check
 
 
-def assert_converges(h, errors, order=2, tol=0.1) -> Check:
+def assert_converges(h, errors, *, order=2, tol=0.1) -> Check:
     r"""Assert that errors fall like :math:`h^{p}` with :math:`|p - \text{order}| \le \text{tol}`.
 
     The fitted `p` is the least-squares slope of :math:`\ln e` against :math:`\ln h`
@@ -221,10 +265,10 @@ def assert_converges(h, errors, order=2, tol=0.1) -> Check:
     True
     """
     __tracebackhide__ = True
-    return _raise_unless(check_converges(h, errors, order, tol))
+    return _raise_unless(check_converges(h, errors, order=order, tol=tol))
 
 
-def assert_diverges(h, values, exact, exponent=1, tol=0.05) -> Check:
+def assert_diverges(h, values, exact, *, exponent=1, tol=0.05) -> Check:
     r"""Assert that :math:`|v - v_\text{exact}|` grows like :math:`h^{-p}`, :math:`|p - \text{exponent}| \le \text{tol}`.
 
     Parameters
@@ -258,10 +302,10 @@ def assert_diverges(h, values, exact, exponent=1, tol=0.05) -> Check:
     True
     """
     __tracebackhide__ = True
-    return _raise_unless(check_diverges(h, values, exact, exponent, tol))
+    return _raise_unless(check_diverges(h, values, exact, exponent=exponent, tol=tol))
 
 
-def assert_stagnates(h, values, exact, tol=1e-2, *, limit=None) -> Check:
+def assert_stagnates(h, values, exact, *, tol=1e-2, limit=None) -> Check:
     r"""Assert that :math:`|v - v_\text{exact}|` tends to a non-zero limit as h -> 0.
 
     The limit is estimated as in :func:`classify` (Richardson extrapolation of the three
@@ -299,4 +343,4 @@ def assert_stagnates(h, values, exact, tol=1e-2, *, limit=None) -> Check:
     0.5
     """
     __tracebackhide__ = True
-    return _raise_unless(check_stagnates(h, values, exact, tol, limit=limit))
+    return _raise_unless(check_stagnates(h, values, exact, tol=tol, limit=limit))

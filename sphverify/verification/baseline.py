@@ -15,7 +15,8 @@ from pathlib import Path
 
 from ..errors import InputError
 from .convergence import ConvergenceFit
-from .study import ConvergenceStudy, _plain, fit_of
+from ._inputs import json_safe
+from .study import ConvergenceStudy, fit_of
 
 __all__ = ["Baseline", "BaselineError", "baseline_path"]
 
@@ -100,8 +101,8 @@ class Baseline:
                 raise InputError(f"`{k}` must be a number >= 0, got {v!r}")
         key = name or study.name or "study"
         fit = fit_of(study, norm)
-        entry = {"h": _plain(fit.h), "errors": _plain(fit.errors),
-                 "order": _plain(fit.order), "constant": _plain(fit.constant)}
+        entry = {"h": json_safe(fit.h), "errors": json_safe(fit.errors),
+                 "order": json_safe(fit.order), "constant": json_safe(fit.constant)}
         data = json.loads(self.path.read_text()) if self.path.exists() else {}
         stored = data.get(key, {}).get(self.level)
         if self.regen or stored is None:

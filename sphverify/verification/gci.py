@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import InputError
 from ._inputs import ladder, samples
-from .convergence import _apparent_order, _extrapolate, _finest_first
+from ._orders import apparent_order, extrapolate, finest_first
 
 __all__ = ["GCIResult", "gci"]
 
@@ -142,14 +142,14 @@ def gci(h, values, *, order=None, safety_factor=None, asymptotic_tol=0.1) -> GCI
         if not (math.isfinite(order) and order > 0):
             raise InputError(f"`order` must be finite and > 0, got {order!r}")
     v = samples("values", values, hh.size)
-    hs, vs = _finest_first(hh, v)
+    hs, vs = finest_first(hh, v)
     f = [float(x) for x in vs]
     if f[0] == 0.0:
         raise InputError("`values`: the finest value is 0, so the relative GCI is undefined; "
                          "use `band` of a shifted quantity or a non-zero reference")
     r21 = float(hs[1] / hs[0])
     if order is None:
-        orders = tuple(_apparent_order(*hs[i:i + 3], *vs[i:i + 3]) for i in range(hs.size - 2))
+        orders = tuple(apparent_order(*hs[i:i + 3], *vs[i:i + 3]) for i in range(hs.size - 2))
         p, fs = orders[0], FS_OBSERVED
         ratios = (r21, float(hs[2] / hs[1]))
         oscillatory = (f[2] - f[1]) / (f[1] - f[0]) < 0
@@ -161,7 +161,7 @@ def gci(h, values, *, order=None, safety_factor=None, asymptotic_tol=0.1) -> GCI
         fs = float(safety_factor)
         if not (math.isfinite(fs) and fs > 0):
             raise InputError(f"`safety_factor` must be finite and > 0, got {safety_factor!r}")
-    ext = _extrapolate(f[0], f[1], r21, p)
+    ext = extrapolate(f[0], f[1], r21, p)
     denom = r21 ** p - 1.0
     e_a = abs((f[0] - f[1]) / f[0])
     return GCIResult(

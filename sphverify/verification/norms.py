@@ -7,7 +7,7 @@ import numpy as np
 
 from .._validate import finite_array
 from ..errors import InputError
-from ._inputs import _vector
+from ._inputs import vector
 from .convergence import ConvergenceFit, observed_order
 
 __all__ = ["ErrorNorms", "NORMS", "error_norms", "norm_orders"]
@@ -82,7 +82,7 @@ def error_norms(y, computed, exact) -> ErrorNorms:
     >>> n.linf, n.l1
     (1.0, 0.5)
     """
-    y = finite_array("y", _vector("y", y, None))
+    y = finite_array("y", vector("y", y, None))
     if y.size < 2:
         raise InputError(f"`y` must have at least 2 nodes, got {y.size}")
     if (y < 0).any():
@@ -91,7 +91,7 @@ def error_norms(y, computed, exact) -> ErrorNorms:
     if not (np.diff(y) > 0).all():
         i = int(np.argmax(np.diff(y) <= 0))
         raise InputError(f"`y` must be strictly increasing; y[{i}] = {y[i]!r}, y[{i + 1}] = {y[i + 1]!r}")
-    c = finite_array("computed", _vector("computed", computed, y.size))
+    c = finite_array("computed", vector("computed", computed, y.size))
     try:
         ex = np.asarray(exact, dtype=float)
     except (TypeError, ValueError):

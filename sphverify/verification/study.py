@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from ._inputs import finite, ladder, nonnegative_samples, samples
+from ._inputs import finite, json_safe, ladder, nonnegative_samples, samples
 from .asserts import Check, check_converges, check_diverges, check_stagnates
 from .convergence import observed_order
 from .norms import NORMS, error_norms
@@ -196,19 +196,10 @@ def evaluate(study: ConvergenceStudy, exp: Expectation, name: str) -> Check:
         args, show = (h, e, 0.0), False
     if exp.behaviour == "converges":
         verdict = classify(*args) if show else None
-        return check_converges(h, e, exp.order, exp.tol, name=name, verdict=verdict)
+        return check_converges(h, e, order=exp.order, tol=exp.tol, name=name, verdict=verdict)
     if exp.behaviour == "diverges":
-        return check_diverges(*args, exp.order, exp.tol, name=name, show_values=show)
-    return check_stagnates(*args, exp.tol, limit=exp.limit, name=name, show_values=show)
-
-
-def _plain(x):
-    """JSON-safe: non-finite floats as strings, tuples as lists."""
-    if isinstance(x, float) and not math.isfinite(x):
-        return str(x)
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    return x
+        return check_diverges(*args, exponent=exp.order, tol=exp.tol, name=name, show_values=show)
+    return check_stagnates(*args, tol=exp.tol, limit=exp.limit, name=name, show_values=show)
 
 
 @dataclass(frozen=True)
@@ -238,9 +229,9 @@ class StudyRecord:
         return cls(name=check.name, nodeid=nodeid,
                    expected=f"{check.expected_behaviour}, {check.expected}", observed=check.observed,
                    fitted=check.fitted, passed=check.passed, reason=check.reason,
-                   h=_plain(fit.h), errors=_plain(fit.errors), order=_plain(fit.order),
-                   order_ci=_plain(fit.order_ci), constant=_plain(fit.constant),
-                   limit=_plain(v.limit), level=level, norm=norm)
+                   h=json_safe(fit.h), errors=json_safe(fit.errors), order=json_safe(fit.order),
+                   order_ci=json_safe(fit.order_ci), constant=json_safe(fit.constant),
+                   limit=json_safe(v.limit), level=level, norm=norm)
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -8,7 +8,8 @@ import numpy as np
 
 from ..errors import InputError
 from ._inputs import finite, ladder, samples
-from .convergence import ConvergenceFit, _apparent_order, _extrapolate, _finest_first, observed_order
+from ._orders import apparent_order, extrapolate, finest_first
+from .convergence import ConvergenceFit, observed_order
 
 __all__ = ["Verdict", "BEHAVIOURS", "classify"]
 
@@ -70,10 +71,10 @@ def _error_limit(hs: np.ndarray, vs: np.ndarray, exact: float) -> float | None:
     if (f[2] - f[1]) * (f[1] - f[0]) < 0:
         f, exact = np.abs(f - exact), 0.0
     try:
-        p = _apparent_order(*hs[:3], *f)
+        p = apparent_order(*hs[:3], *f)
     except InputError:                   # no convergent triple (coarse pair equal, or diverging)
         return None
-    return abs(_extrapolate(float(f[0]), float(f[1]), float(hs[1] / hs[0]), p) - exact)
+    return abs(extrapolate(float(f[0]), float(f[1]), float(hs[1] / hs[0]), p) - exact)
 
 
 def classify(h, values, exact, *, flat=0.1, limit_fraction=0.5, confidence=0.95) -> Verdict:
@@ -140,7 +141,7 @@ def classify(h, values, exact, *, flat=0.1, limit_fraction=0.5, confidence=0.95)
         raise InputError(f"`limit_fraction` must be in (0, 1], got {limit_fraction!r}")
     fit = observed_order(hh, np.abs(v - exact), confidence=confidence)
     common = dict(fit=fit, values=tuple(map(float, v)), exact=exact)
-    hs, vs = _finest_first(hh, v)
+    hs, vs = finest_first(hh, v)
     e_finest = abs(float(vs[0]) - exact)
     if e_finest == 0.0:
         return Verdict("converges", math.inf, None, 0.0, **common)
