@@ -53,6 +53,13 @@ def choice(name: str, value, allowed, *, what: str | None = None) -> str:
 def finite(name: str, value) -> float:
     """`value` as a finite float.
 
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    value
+        What the caller passed.
+
     Raises TypeError (naming `name`) for non-numbers -- None, strings, bools, complex
     numbers -- and InputError for arrays that are not scalars, and for nan, +-inf and
     numbers too large for a double (a huge int).
@@ -74,6 +81,20 @@ def finite(name: str, value) -> float:
 
 
 def positive(name: str, value) -> float:
+    """`value` as a finite float > 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    value
+        What the caller passed.
+
+    Raises
+    ------
+    InputError
+        If `value` is not finite or not > 0 (TypeError as :func:`finite`).
+    """
     v = finite(name, value)
     if not v > 0.0:
         raise InputError(f"`{name}` must be finite and > 0, got {_show(value)}")
@@ -81,7 +102,15 @@ def positive(name: str, value) -> float:
 
 
 def scale(name: str, value) -> float:
-    """A positive dimensional input: finite, > 0 and within :data:`SCALE_RANGE`."""
+    """A positive dimensional input: finite, > 0 and within :data:`SCALE_RANGE`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    value
+        What the caller passed.
+    """
     v = positive(name, value)
     lo, hi = SCALE_RANGE
     if not lo <= v <= hi:
@@ -90,7 +119,17 @@ def scale(name: str, value) -> float:
 
 
 def magnitude(name: str, value, *, zero=True) -> float:
-    """A signed dimensional input: finite with |value| within :data:`SCALE_RANGE` (or 0 if `zero`)."""
+    """A signed dimensional input: finite with |value| within :data:`SCALE_RANGE` (or 0 if `zero`).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    value
+        What the caller passed.
+    zero : bool, optional
+        Whether 0 is allowed.
+    """
     v = finite(name, value)
     lo, hi = SCALE_RANGE
     if (v == 0.0 and not zero) or (v != 0.0 and not lo <= abs(v) <= hi):
@@ -100,13 +139,42 @@ def magnitude(name: str, value, *, zero=True) -> float:
 
 
 def flag(name: str, value) -> bool:
-    """`value` as a bool; only True/False (Python or numpy) are accepted."""
+    """`value` as a bool; only True/False (Python or numpy) are accepted.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    value
+        What the caller passed.
+
+    Raises
+    ------
+    TypeError
+        For anything else (0 and 1 included).
+    """
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"`{name}` must be True or False, got {type(value).__name__} {_show(value)}")
     return bool(value)
 
 
 def finite_array(name: str, a) -> np.ndarray:
+    """`a` as a float array, finite everywhere (any shape).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    a : array_like
+        What the caller passed.
+
+    Raises
+    ------
+    TypeError
+        Strings, complex or non-numeric input.
+    InputError
+        A non-finite element (the message gives its index).
+    """
     if isinstance(a, (str, bytes)) or np.iscomplexobj(a):
         raise TypeError(f"`{name}` must be an array of real numbers, got {type(a).__name__}")
     try:
@@ -123,7 +191,15 @@ def finite_array(name: str, a) -> np.ndarray:
 
 
 def finite_sequence(name: str, a) -> np.ndarray:
-    """A 1-D sequence of finite reals (a scalar or a 2-D array is refused, not reshaped)."""
+    """A 1-D sequence of finite reals (a scalar or a 2-D array is refused, not reshaped).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    a : array_like
+        What the caller passed.
+    """
     arr = finite_array(name, a)
     if arr.ndim != 1:
         raise InputError(f"`{name}` must be a 1-D sequence of numbers, got shape {arr.shape}")
@@ -131,6 +207,17 @@ def finite_sequence(name: str, a) -> np.ndarray:
 
 
 def nonnegative_array(name: str, a, what: str = "") -> np.ndarray:
+    """`a` as a finite float array with every element >= 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in messages (as the signature spells it).
+    a : array_like
+        What the caller passed.
+    what : str, optional
+        Appended to ">= 0" in the message (e.g. " (distance from the wall, fluid side)").
+    """
     arr = finite_array(name, a)
     neg = arr < 0
     if neg.any():
@@ -140,7 +227,15 @@ def nonnegative_array(name: str, a, what: str = "") -> np.ndarray:
 
 
 def check_finite_result(where: str, a: np.ndarray) -> np.ndarray:
-    """Raise DivergedError naming the first non-finite entry of a computed result."""
+    """Raise DivergedError naming the first non-finite entry of a computed result.
+
+    Parameters
+    ----------
+    where : str
+        What produced `a` (the message starts with it).
+    a : ndarray
+        The result; returned unchanged when finite.
+    """
     bad = ~np.isfinite(a)
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])

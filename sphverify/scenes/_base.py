@@ -74,7 +74,18 @@ class Scene:
         raise NotImplementedError(f"scene {self.id!r} does not define `steady_field`")
 
     def steady(self, y):
-        """Exact steady velocity u(y); shape of `y`."""
+        """Exact steady velocity u(y).
+
+        Parameters
+        ----------
+        y : array_like
+            Heights, in units of B (0 at the bottom wall).
+
+        Returns
+        -------
+        ndarray
+            Shape ``np.shape(y)``.
+        """
         return self.steady_field.value(y)
 
     def wall_shear_exact(self) -> tuple[float, float]:
@@ -91,6 +102,16 @@ class Scene:
 
         The fluid particles sit at ((i + 1/2) dx, (j + 1/2) dx), i < L/dx, j < B/dx,
         so this is the midpoint rule of the continuum integral.
+
+        Parameters
+        ----------
+        dx : float
+            Particle spacing, > 0, with B/dx and L/dx integers (within 1e-9).
+
+        Raises
+        ------
+        InputError
+            If B/dx or L/dx is not an integer (:func:`~sphverify.scenes.lattice_rows`).
         """
         ny = lattice_rows(self.B, dx)
         nx = lattice_rows(self.L, dx)
@@ -99,7 +120,18 @@ class Scene:
 
     # ------------------------------------------------------------ transient
     def tau(self, t) -> np.ndarray:
-        """Dimensionless time nu t / B^2."""
+        """Dimensionless time nu t / B^2.
+
+        Parameters
+        ----------
+        t : array_like
+            Times.
+
+        Returns
+        -------
+        ndarray
+            Shape ``np.shape(t)``.
+        """
         return self.nu * np.asarray(t, dtype=float) / self.B**2
 
     def velocity(self, y, t, *, method="auto", tol=1e-13):
@@ -153,6 +185,25 @@ class Scene:
 
         The y-derivative of the chosen series, term by term (``auto`` as in
         :meth:`velocity`); as t grows it tends to :meth:`wall_shear_exact`.
+
+        Parameters
+        ----------
+        t : float
+            Time, > 0.
+        method : {"auto", "sine", "erfc"}
+            The series, as in :meth:`velocity`.
+        tol : float
+            Bound on the truncated tail of the series, > 0.
+
+        Returns
+        -------
+        (float, float)
+            The shear stress at the bottom and at the top wall.
+
+        Raises
+        ------
+        InputError
+            If `t` <= 0, `tol` <= 0 or `method` is unknown.
         """
         t = positive("t", t)
         tol = positive("tol", tol)
@@ -165,11 +216,25 @@ class Scene:
             d = self._erfc_deta(eta, tau, tol)
         return (self.nu * float(d[0]) / self.B, self.nu * float(d[1]) / self.B)
 
-    def kinetic_energy(self, t, **kw) -> float:
+    def kinetic_energy(self, t, *, method="auto", tol=1e-13) -> float:
         r"""Exact :math:`E(t) = \tfrac12 L\int_0^B u(y, t)^2\,dy` of the start-up flow.
 
         Gauss–Legendre quadrature (64 points on each of 16 panels, graded
         towards both walls at small t) of :meth:`velocity`.
+
+        Parameters
+        ----------
+        t : float
+            Time, >= 0.
+        method : {"auto", "sine", "erfc"}
+            The series of :meth:`velocity`.
+        tol : float
+            Bound on the truncated tail of the series, > 0.
+
+        Raises
+        ------
+        InputError
+            As :meth:`velocity`.
         """
         t = finite("t", t)
         width = min(0.5, max(8.0 * math.sqrt(max(float(self.tau(t)), 1e-300)), 1e-3))
@@ -178,7 +243,7 @@ class Scene:
         a, b = edges[:-1, None], edges[1:, None]
         yq = 0.5 * (b - a) * _GL_NODES + 0.5 * (a + b)
         wq = 0.5 * (b - a) * _GL_WEIGHTS
-        u = self.velocity(np.clip(yq, 0.0, self.B), t, **kw)
+        u = self.velocity(np.clip(yq, 0.0, self.B), t, method=method, tol=tol)
         return 0.5 * self.L * float(np.sum(wq * u * u))
 
     # series, in eta = y / B and tau = nu t / B^2 (subclasses)
@@ -200,7 +265,26 @@ class Scene:
 
 def sine_terms(decay: float, tol: float, amplitude_bound, *, step: int = 1, start: int = 1) -> int:
     """Smallest N such that the tail sum over n > N (n = start, start+step, ...) of
-    amplitude_bound(n) exp(-decay n^2) is below tol (geometric bound on the tail)."""
+    amplitude_bound(n) exp(-decay n^2) is below tol (geometric bound on the tail).
+
+    Parameters
+    ----------
+    decay : float
+        The rate in exp(-decay n^2), > 0 (pi^2 tau for the channel series).
+    tol : float
+        Bound on the tail, > 0.
+    amplitude_bound : callable
+        ``amplitude_bound(n)``: a bound on the magnitude of the n-th coefficient.
+    step : int, optional
+        Spacing of the terms (2: odd terms only).
+    start : int, optional
+        The first term.
+
+    Returns
+    -------
+    int
+        N (at most about 1e7: the search stops there).
+    """
     n = start
     while True:
         term = amplitude_bound(n) * math.exp(-decay * n * n)

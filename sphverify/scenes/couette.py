@@ -40,6 +40,8 @@ class CouetteScene(Scene):
     Re : float
         Reynolds number :math:`U_w B/\nu`, in [1e-50, 1e50] (32, as Monaghan's), so :math:`\nu = U_w B/Re`.
 
+    All parameters are keyword-only.
+
     References
     ----------
     .. [1] J. P. Morris, P. J. Fox, Y. Zhu, J. Comput. Phys. 136 (1997) 214-226, eq. (22).

@@ -120,6 +120,11 @@ class Physics:
     def check_supported(self, solver: SolverParts = PARTICLE_SOLVER) -> None:
         """Refuse a scene that needs a part `solver` does not implement (or lacks one it requires).
 
+        Parameters
+        ----------
+        solver : SolverParts, optional
+            The solver's parts (default: the particle solver).
+
         Raises
         ------
         InputError

@@ -19,6 +19,16 @@ def i2erfc4(x):
 
     The twice-integrated complementary error function (Abramowitz & Stegun
     7.2.5 / DLMF 7.18.6), times 4 so that it is 1 at x = 0.
+
+    Parameters
+    ----------
+    x : array_like
+        Arguments (any real).
+
+    Returns
+    -------
+    ndarray
+        Shape ``np.shape(x)``.
     """
     x = np.asarray(x, dtype=float)
     return (1.0 + 2.0 * x * x) * erfc(x) - 2.0 / math.sqrt(math.pi) * x * np.exp(-x * x)
@@ -28,6 +38,16 @@ def ierfc4(x):
     r""":math:`4\,i\,\mathrm{erfc}(x) = 4(e^{-x^2}/\sqrt\pi - x\,\mathrm{erfc}\,x)`.
 
     Minus the derivative of :func:`i2erfc4` (DLMF 7.18.6 with n = 1).
+
+    Parameters
+    ----------
+    x : array_like
+        Arguments (any real).
+
+    Returns
+    -------
+    ndarray
+        Shape ``np.shape(x)``.
     """
     x = np.asarray(x, dtype=float)
     return 4.0 * (np.exp(-x * x) / math.sqrt(math.pi) - x * erfc(x))
@@ -52,6 +72,19 @@ class PoiseuilleScene(Scene):
     .. math:: u = \frac{GB^2}{\nu}\,\tau\Bigl[1 - \sum_{m\ge0}(-1)^m
               \Bigl(4i^2\mathrm{erfc}\frac{m+\eta}{2\sqrt\tau}
               + 4i^2\mathrm{erfc}\frac{m+1-\eta}{2\sqrt\tau}\Bigr)\Bigr].
+
+    Parameters
+    ----------
+    G : float
+        Body force per unit mass in +x, in [1e-50, 1e50] (the paper: 1).
+    B : float
+        Channel width, in [1e-50, 1e50] (1).
+    L : float
+        Periodic length, in [1e-50, 1e50] (2).
+    Re : float
+        Reynolds number :math:`U_0 B/\nu`, in [1e-50, 1e50] (10).
+
+    All parameters are keyword-only.
 
     References
     ----------

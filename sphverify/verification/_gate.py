@@ -16,6 +16,21 @@ def run_gate(study: ConvergenceStudy, exp: Expectation, *, name: str, nodeid: st
 
     The baseline (made by `baseline()` only when the marker asks for one) is compared only
     once the behaviour and order are right, so a failure reports one problem at a time.
+
+    Parameters
+    ----------
+    study : ConvergenceStudy
+        What the test returned.
+    exp : Expectation
+        What its marker expects.
+    name : str
+        The study's name in messages.
+    nodeid : str
+        The test's pytest node id (in the record and the rerun hint).
+    level : str
+        The run's ``--sph-level``.
+    baseline : callable
+        ``baseline()`` returns the test's :class:`Baseline`.
     """
     check = evaluate(study, exp, name)
     record = StudyRecord.from_check(check, nodeid=nodeid, level=level,

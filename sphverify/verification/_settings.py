@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from .._validate import choice
 from ..errors import InputError
 from ._inputs import ladder
 
@@ -66,7 +67,20 @@ def _ladder(name: str, text) -> tuple:
 
 
 def resolve(cli: Callable[[str], object], ini: Callable[[str], object]) -> Settings:
-    """Settings from ``cli(name)`` (None when not given) and ``ini(name)`` (None or "" when unset)."""
+    """Settings from ``cli(name)`` (None when not given) and ``ini(name)`` (None or "" when unset).
+
+    Parameters
+    ----------
+    cli : callable
+        ``cli(name)``: the command-line value of option `name` (``config.getoption``).
+    ini : callable
+        ``ini(name)``: its ini value (``config.getini``).
+
+    Raises
+    ------
+    InputError
+        An unknown level, a bad ladder or a `sph_regen` that is not a boolean word.
+    """
     raw = {}
     for opt in OPTIONS:
         value = cli(opt.name)
@@ -75,8 +89,7 @@ def resolve(cli: Callable[[str], object], ini: Callable[[str], object]) -> Setti
             if value in (None, "", []):
                 value = opt.default
         raw[opt.name] = value
-    if raw["sph_level"] not in LEVELS:
-        raise InputError(f"unknown level {raw['sph_level']!r} for `sph_level`; valid: {', '.join(LEVELS)}")
+    choice("sph_level", raw["sph_level"], LEVELS, what="level")
     ladders = {lv: DEFAULT_LADDERS[lv] if raw[f"sph_ladder_{lv}"] is None
                else _ladder(f"sph_ladder_{lv}", raw[f"sph_ladder_{lv}"]) for lv in LEVELS}
     regen = raw["sph_regen"]

@@ -21,7 +21,13 @@ __all__ = ["Check", "ConvergenceAssertionError", "check_converges", "check_diver
 
 
 class ConvergenceAssertionError(AssertionError):
-    """A convergence gate failed; ``.check`` holds the :class:`Check` behind the message."""
+    """A convergence gate failed; ``.check`` holds the :class:`Check` behind the message.
+
+    Parameters
+    ----------
+    check : Check
+        The failed check; its ``message`` is the error's message.
+    """
 
     def __init__(self, check: "Check"):
         super().__init__(check.message)
@@ -89,7 +95,20 @@ def _num(x: float, fmt: str) -> str:
 
 
 def format_table(fit: ConvergenceFit, values=None) -> str:
-    """Rows of h, value (if given), error and the local order to the previous row."""
+    """Rows of h, value (if given), error and the local order to the previous row.
+
+    Parameters
+    ----------
+    fit : ConvergenceFit
+        The fit whose h, errors and local orders are shown.
+    values : sequence of float, optional
+        The values behind the errors, one per h (a value study).
+
+    Returns
+    -------
+    str
+        The table, one line per h after a header.
+    """
     cols = ["h"] + (["value"] if values is not None else []) + ["error", "local order"]
     widths = [10] + ([14] if values is not None else []) + [12, 13]
     rows = ["".join(f"{c:>{w}}" for c, w in zip(cols, widths))]

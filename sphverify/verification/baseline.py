@@ -28,7 +28,15 @@ class BaselineError(AssertionError):
 
 
 def baseline_path(test_path: Path, test_name: str) -> Path:
-    """``<dir>/<module stem>/<test name>.json``, with characters unsafe in file names replaced."""
+    """``<dir>/<module stem>/<test name>.json``, with characters unsafe in file names replaced.
+
+    Parameters
+    ----------
+    test_path : Path
+        The test module's file.
+    test_name : str
+        The test's name (parametrized ids included).
+    """
     safe = re.sub(r"[^\w.-]+", "_", test_name).strip("_")
     return Path(test_path).parent / Path(test_path).stem / f"{safe}.json"
 

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import finite_array
+from .._validate import choice, finite_array
 from ..errors import InputError
 from ._inputs import vector
 from .convergence import ConvergenceFit, observed_order
@@ -24,10 +24,14 @@ class ErrorNorms:
     l1: float
 
     def __getitem__(self, norm: str) -> float:
-        """The norm by id (``"linf"``, ``"l2"``, ``"l1"``)."""
-        if norm not in NORMS:
-            raise InputError(f"unknown norm {norm!r} for `norm`; valid: {', '.join(NORMS)}")
-        return getattr(self, norm)
+        """The norm by id (``"linf"``, ``"l2"``, ``"l1"``).
+
+        Parameters
+        ----------
+        norm : {"linf", "l2", "l1"}
+            The norm's id.
+        """
+        return getattr(self, choice("norm", norm, NORMS))
 
 
 def _trapezoid(f: np.ndarray, y: np.ndarray) -> float:

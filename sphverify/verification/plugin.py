@@ -32,6 +32,13 @@ class _State:
 
 
 def pytest_addoption(parser):
+    """Hook: add the ``--sph-*`` options and their ini twins.
+
+    Parameters
+    ----------
+    parser : pytest.Parser
+        pytest's option parser.
+    """
     from ._settings import LEVELS, OPTIONS
     group = parser.getgroup("sphverify", "sphverify convergence studies")
     for opt in OPTIONS:
@@ -45,6 +52,18 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
+    """Hook: register the ``convergence`` marker and resolve the settings of this run.
+
+    Parameters
+    ----------
+    config : pytest.Config
+        pytest's configuration.
+
+    Raises
+    ------
+    pytest.UsageError
+        A bad ``--sph-*`` option or ini value.
+    """
     from ..errors import InputError
     from ._settings import resolve
     config.addinivalue_line("markers", _MARKER)
@@ -61,7 +80,13 @@ def _state(config) -> _State:
 
 @pytest.fixture
 def sph_level(request) -> str:
-    """The ``--sph-level`` of this run: ``"quick"`` or ``"full"``."""
+    """The ``--sph-level`` of this run: ``"quick"`` or ``"full"``.
+
+    Parameters
+    ----------
+    request : pytest.FixtureRequest
+        Supplied by pytest.
+    """
     return _state(request.config).settings.level
 
 
@@ -75,6 +100,11 @@ def sph_ladder(request) -> tuple:
         def test_mvt_bulk(sph_ladder):
             h = np.array(sph_ladder)
             return ConvergenceStudy(h, errors=my_errors(h))
+
+    Parameters
+    ----------
+    request : pytest.FixtureRequest
+        Supplied by pytest.
     """
     return _state(request.config).settings.ladder
 
@@ -85,6 +115,11 @@ def sph_baseline(request):
 
     Usage: ``sph_baseline.check(study, order_atol=1e-3, constant_rtol=1e-3, errors_rtol=1e-4)``.
     The first run writes the file and fails; later runs compare; ``--sph-regen`` rewrites.
+
+    Parameters
+    ----------
+    request : pytest.FixtureRequest
+        Supplied by pytest.
     """
     return _baseline_for(request.node)
 
@@ -97,6 +132,13 @@ def _baseline_for(item):
 
 @pytest.hookimpl(wrapper=True)
 def pytest_pyfunc_call(pyfuncitem):
+    """Hook: run a ``convergence``-marked test, keep the study it returns and judge it.
+
+    Parameters
+    ----------
+    pyfuncitem : pytest.Function
+        The test being called.
+    """
     marker = pyfuncitem.get_closest_marker("convergence")
     if marker is None:
         return (yield)
@@ -143,7 +185,15 @@ def _judge(item, marker, study) -> None:
 
 @pytest.hookimpl(optionalhook=True)
 def pytest_testnodedown(node, error):
-    """xdist controller: merge the records a worker sent."""
+    """xdist controller: merge the records a worker sent.
+
+    Parameters
+    ----------
+    node : object
+        The worker node (its ``workeroutput`` carries the records).
+    error : object
+        The worker's error, if any (unused).
+    """
     output = getattr(node, "workeroutput", None) or {}
     if "sphverify" in output:
         _state(node.config).log.merge(output["sphverify"])
@@ -151,6 +201,13 @@ def pytest_testnodedown(node, error):
 
 @pytest.hookimpl(trylast=True)
 def pytest_sessionfinish(session):
+    """Hook: write the ``--sph-report`` files (controller or single process only).
+
+    Parameters
+    ----------
+    session : pytest.Session
+        The finished session.
+    """
     state = session.config.stash.get(_STATE, None)
     if state is None or state.worker or not state.settings.report:
         return
@@ -158,6 +215,15 @@ def pytest_sessionfinish(session):
 
 
 def pytest_terminal_summary(terminalreporter, config):
+    """Hook: list every study of the run in the terminal summary.
+
+    Parameters
+    ----------
+    terminalreporter : pytest.TerminalReporter
+        Where to write.
+    config : pytest.Config
+        pytest's configuration.
+    """
     state = config.stash.get(_STATE, None)
     if state is None or state.worker or not state.log.records:
         return

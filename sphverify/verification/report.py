@@ -26,6 +26,13 @@ class StudyLog:
         self.records: list[dict] = []
 
     def add(self, record: StudyRecord) -> None:
+        """Append a record.
+
+        Parameters
+        ----------
+        record : StudyRecord
+            One judged study (stored as its dict).
+        """
         self.records.append(record.to_dict())
 
     def dumps(self) -> str:
@@ -33,6 +40,13 @@ class StudyLog:
         return json.dumps(self.records, allow_nan=False)
 
     def merge(self, text: str) -> None:
+        """Append the records another process sent.
+
+        Parameters
+        ----------
+        text : str
+            The :meth:`dumps` of that process (an xdist worker).
+        """
         self.records.extend(json.loads(text))
 
     def sorted(self) -> list[dict]:
@@ -63,7 +77,18 @@ class StudyLog:
         return "\n".join(out)
 
     def write(self, path) -> tuple[Path, Path]:
-        """Write ``PATH.json`` and ``PATH.md`` (the suffix of `path` is replaced)."""
+        """Write ``PATH.json`` and ``PATH.md`` (the suffix of `path` is replaced).
+
+        Parameters
+        ----------
+        path : str or Path
+            The report's path; its directory is created if missing.
+
+        Returns
+        -------
+        (Path, Path)
+            The JSON and the Markdown file written.
+        """
         path = Path(path)
         js, md = path.with_suffix(".json"), path.with_suffix(".md")
         js.parent.mkdir(parents=True, exist_ok=True)

@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .._validate import choice
 from ..errors import InputError
 from ._inputs import finite, json_safe, ladder, nonnegative_samples, samples
 from .asserts import Check, check_converges, check_diverges, check_stagnates
@@ -115,9 +116,19 @@ class ConvergenceStudy:
         return "errors" if self.errors is not None else ("profiles" if self.y is not None else "values")
 
     def errors_for(self, norm: str = "l2") -> np.ndarray:
-        """Error magnitude per h; `norm` applies to profile studies only."""
-        if norm not in NORMS:
-            raise InputError(f"unknown norm {norm!r} for `norm`; valid: {', '.join(NORMS)}")
+        """Error magnitude per h.
+
+        Parameters
+        ----------
+        norm : {"l2", "linf", "l1"}
+            The profile norm (profile studies only; ignored by the others, but checked).
+
+        Returns
+        -------
+        ndarray
+            Shape ``(len(h),)``.
+        """
+        choice("norm", norm, NORMS)
         if self.kind == "errors":
             return np.array(self.errors)
         if self.kind == "values":
@@ -160,6 +171,24 @@ class Expectation:
 
     @classmethod
     def from_marker(cls, args: tuple, kwargs: dict) -> "Expectation":
+        """The expectation of a ``@pytest.mark.convergence(...)`` marker.
+
+        Parameters
+        ----------
+        args : tuple
+            The marker's positional arguments (none are allowed).
+        kwargs : dict
+            Its keyword arguments: ``behaviour``, ``order``, ``tol``, ``limit``, ``norm``,
+            ``baseline``.
+
+        Raises
+        ------
+        InputError
+            Positional arguments, unknown keys or values, or options that do not apply to
+            the behaviour.
+        TypeError
+            A `baseline` that is neither a bool nor a dict.
+        """
         if args:
             raise InputError("@pytest.mark.convergence takes keyword arguments only "
                              f"({', '.join(_MARKER_KEYS)}), got positional {args!r}")
@@ -167,9 +196,7 @@ class Expectation:
         if unknown:
             raise InputError(f"unknown @pytest.mark.convergence argument(s) {', '.join(unknown)}; "
                              f"valid: {', '.join(_MARKER_KEYS)}")
-        behaviour = kwargs.get("behaviour", "converges")
-        if behaviour not in BEHAVIOURS:
-            raise InputError(f"unknown behaviour {behaviour!r} for `behaviour`; valid: {', '.join(BEHAVIOURS)}")
+        behaviour = choice("behaviour", kwargs.get("behaviour", "converges"), BEHAVIOURS)
         order, tol = _DEFAULTS[behaviour]
         if behaviour == "stagnates" and "order" in kwargs:
             raise InputError("`order` does not apply to behaviour='stagnates'; use `limit` and `tol`")
@@ -178,9 +205,7 @@ class Expectation:
         limit = kwargs.get("limit")
         if limit is not None and behaviour != "stagnates":
             raise InputError("`limit` applies to behaviour='stagnates' only")
-        norm = kwargs.get("norm", "l2")
-        if norm not in NORMS:
-            raise InputError(f"unknown norm {norm!r} for `norm`; valid: {', '.join(NORMS)}")
+        norm = choice("norm", kwargs.get("norm", "l2"), NORMS)
         baseline = kwargs.get("baseline", False)
         if not isinstance(baseline, (bool, dict)):
             raise TypeError(f"`baseline` must be True/False or a dict of tolerances, got {type(baseline).__name__}")
@@ -188,7 +213,21 @@ class Expectation:
 
 
 def evaluate(study: ConvergenceStudy, exp: Expectation, name: str) -> Check:
-    """Judge `study` against `exp` with the same checks as the ``assert_*`` helpers."""
+    """Judge `study` against `exp` with the same checks as the ``assert_*`` helpers.
+
+    Parameters
+    ----------
+    study : ConvergenceStudy
+        What the test returned.
+    exp : Expectation
+        What its marker expects.
+    name : str
+        The check's name in messages.
+
+    Returns
+    -------
+    Check
+    """
     h, e = study.h, study.errors_for(exp.norm)
     if study.kind == "values":        # classify the signed values: better limit estimates
         args, show = (h, study.values, study.exact), True
@@ -225,6 +264,19 @@ class StudyRecord:
 
     @classmethod
     def from_check(cls, check: Check, *, nodeid: str, level: str, norm: str | None) -> "StudyRecord":
+        """The record of `check` (JSON-safe numbers).
+
+        Parameters
+        ----------
+        check : Check
+            The judged study.
+        nodeid : str
+            The test's pytest node id.
+        level : str
+            The run's ``--sph-level``.
+        norm : str or None
+            The profile norm used (None for error and value studies).
+        """
         fit, v = check.fit, check.verdict
         return cls(name=check.name, nodeid=nodeid,
                    expected=f"{check.expected_behaviour}, {check.expected}", observed=check.observed,
@@ -238,5 +290,17 @@ class StudyRecord:
 
 
 def fit_of(study: ConvergenceStudy, norm: str = "l2"):
-    """The power-law fit of the study's errors (what a baseline stores)."""
+    """The power-law fit of the study's errors (what a baseline stores).
+
+    Parameters
+    ----------
+    study : ConvergenceStudy
+        The study.
+    norm : {"l2", "linf", "l1"}, optional
+        The profile norm (profile studies).
+
+    Returns
+    -------
+    ConvergenceFit
+    """
     return observed_order(study.h, study.errors_for(norm))
