@@ -1,6 +1,11 @@
-"""Channel scenes by id: couette, poiseuille (exact steady and start-up solutions)."""
+"""Channel scenes by id: couette, poiseuille (exact steady and start-up solutions).
+
+The layer below ``solver``: nothing here imports the solver (``lattice_rows``, the row count
+the exact lattice energies need, lives here and the solver's lattice uses it).
+"""
 from .._registry import Registry
-from ._base import Scene, lattice_rows
+from ._base import Scene
+from ._lattice import lattice_rows
 from .couette import CouetteScene
 from .physics import PARTICLE_SOLVER, Physics, SolverParts
 from .poiseuille import PoiseuilleScene

@@ -10,7 +10,7 @@ from ..errors import InputError
 from ._lattice import lattice_rows
 from .physics import Physics
 
-__all__ = ["Scene", "lattice_rows", "TRANSIENT_METHODS"]
+__all__ = ["Scene", "TRANSIENT_METHODS", "sine_terms"]
 
 #: Evaluation methods of :meth:`Scene.velocity`.
 TRANSIENT_METHODS = ("auto", "sine", "erfc")

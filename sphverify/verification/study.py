@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import KW_ONLY, asdict, dataclass, field
 
 import numpy as np
 
@@ -41,7 +41,7 @@ class ConvergenceStudy:
     h : array_like
         Resolutions, 1-D, > 0, strictly monotone, at least 2.
     values, exact, errors, y
-        As above.
+        As above (keyword-only, as is `name`).
     name : str, optional
         Shown in the summary and the failure header; defaults to the test's id.
 
@@ -61,6 +61,7 @@ class ConvergenceStudy:
     """
 
     h: tuple
+    _: KW_ONLY                      # everything after `h` is named
     values: tuple | None = None
     exact: object = None
     errors: tuple | None = None
