@@ -1,7 +1,6 @@
 """What a convergence test returns, and how the plugin judges it against its marker."""
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import KW_ONLY, asdict, dataclass, field
 
