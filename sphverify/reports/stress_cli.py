@@ -3,12 +3,12 @@
 Writes into ``--out``:
 
 - ``stability/<solver>.json``: the incremental maps of
-  :func:`sphverify.stress.stability_map.stability_map` (updated atomically after
+  :func:`sphverify.experiments.stability_map.stability_map` (updated atomically after
   every case: an interrupted run loses nothing finished; a rerun continues);
 - ``stress.json``: everything (level, settings, both maps, the disorder studies);
 - ``stress.md``: a summary with the table of measured limits against 0.125 and
   the von Neumann estimates;
-- ``figures/stability_<solver>.png`` and, when :mod:`sphverify.stress.disorder`
+- ``figures/stability_<solver>.png`` and, when :mod:`sphverify.experiments.disorder`
   is importable, ``figures/disorder.png`` and ``figures/few_neighbours.png``.
 
 Figures are drawn on ``matplotlib.figure.Figure`` with the Agg canvas, never pyplot.
@@ -134,10 +134,10 @@ def stress_report(out, *, level="quick", disorder=True, solvers=("rows", "partic
         Output directory (created; checked writable before any computation).
     level : {"quick", "full"}
     disorder : bool
-        Run ``sphverify.stress.disorder`` studies if the module is importable.
+        Run ``sphverify.experiments.disorder`` studies if the module is importable.
     solvers : sequence of {"rows", "particles"}
     progress : callable, optional
-        Passed to :func:`~sphverify.stress.stability_map.stability_map`.
+        Passed to :func:`~sphverify.experiments.stability_map.stability_map`.
 
     Returns
     -------
@@ -149,7 +149,7 @@ def stress_report(out, *, level="quick", disorder=True, solvers=("rows", "partic
     InputError
         Unknown level or solver, an output directory that cannot be written.
     """
-    from ..stress.stability_map import stability_map
+    from ..experiments.stability_map import stability_map
 
     if level not in STRESS_LEVELS:
         raise InputError(f"unknown level {level!r} for `--level`; valid: quick, full")
@@ -174,9 +174,9 @@ def stress_report(out, *, level="quick", disorder=True, solvers=("rows", "partic
     studies = {}
     if disorder:
         try:
-            from ..stress import disorder as _dis
+            from ..experiments import disorder as _dis
         except ImportError as exc:          # the module is optional: say so in the report
-            studies["unavailable"] = f"sphverify.stress.disorder not importable: {exc}"
+            studies["unavailable"] = f"sphverify.experiments.disorder not importable: {exc}"
         else:
             for name, fn in (("disorder", getattr(_dis, "disorder_study", None)),
                              ("few_neighbours", getattr(_dis, "few_neighbours_study", None))):
@@ -398,7 +398,7 @@ def stability_markdown(maps: dict) -> list:
 def _markdown(data, figures) -> str:
     out = [f"# sphverify stress ({data['level']})", "",
            f"{data['seconds']:.1f} s.", "", "## Time-step stability", "",
-           "C_max: the largest C in dt = C h²/ν found stable (``sphverify.stress.stability_map``); "
+           "C_max: the largest C in dt = C h²/ν found stable (``sphverify.experiments.stability_map``); "
            "vN: 2/(h² max|λ|) of the discrete operator on the unsheared lattice, over all x-wavenumbers "
            "(the particle solver's estimate) and for k_x = 0 alone (row modes, the row solver's); "
            "sheared: the all-k_x bound over configurations of the lattice displaced by the flow.", ""]

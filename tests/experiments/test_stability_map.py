@@ -1,4 +1,4 @@
-"""Measured time-step limits against the von Neumann estimates (``sphverify.stress.stability_map``).
+"""Measured time-step limits against the von Neumann estimates (``sphverify.experiments.stability_map``).
 
 Tolerances (stated once, used below):
 
@@ -23,7 +23,7 @@ from sphverify.kernels import KERNELS
 from sphverify.scenes import SCENES
 from sphverify.solver.discrete import Channel
 from sphverify.solver.stability import row_stability_bound, shear_shifts, stability_bound
-from sphverify.stress.stability_map import MORRIS_C, stability_map, stable_run, von_neumann
+from sphverify.experiments.stability_map import MORRIS_C, stability_map, stable_run, von_neumann
 
 DETECT = 0.02
 SHEAR_GAIN = 0.20

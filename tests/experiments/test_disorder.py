@@ -18,7 +18,7 @@ from sphverify.errors import InputError
 from sphverify.solver.discrete import discrete_laplacian
 from sphverify.solver.lattice import Lattice
 from sphverify.solver.scatter import ScatterChannel, scatter_laplacian
-from sphverify.stress.disorder import (disorder_study, few_neighbours_study, field_errors, perturbed_lattice,
+from sphverify.experiments.disorder import (disorder_study, few_neighbours_study, field_errors, perturbed_lattice,
                                        poiseuille_steady, relaxed_arrangement)
 
 WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda")

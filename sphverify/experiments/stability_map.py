@@ -34,7 +34,7 @@ and the same on the sheared lattices the run visits (rows displaced by
 :math:`u_j t` at sample times; the step matrix is symmetric, so C below the
 minimum over the visited configurations is stable).
 
-What the maps show (h = 0.1, ``gaussian3``; tests/stress/test_stability_map.py): row
+What the maps show (h = 0.1, ``gaussian3``; tests/experiments/test_stability_map.py): row
 solver and MVT: measured = estimate within 0.2 %. MCGVT's critical mode varies along x
 (k_x dx/pi ~ 0.6, not the checkerboard), so the row solver runs stably at 1.5-3x the
 particle bound. The particle lattice shears, which turns an x-varying mode's phase from

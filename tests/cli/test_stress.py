@@ -62,7 +62,7 @@ def test_markdown_has_one_row_per_case_with_the_json_values(tiny):
 def test_disorder_studies_are_drawn_when_available(tiny):
     data = json.loads((tiny / "stress.json").read_text())
     try:
-        import sphverify.stress.disorder  # noqa: F401
+        import sphverify.experiments.disorder  # noqa: F401
     except ImportError:
         assert "unavailable" in data
         return
@@ -77,7 +77,7 @@ def test_rerun_uses_the_finished_cases(tiny, tmp_path, monkeypatch):
 
     import importlib
 
-    sm = importlib.import_module("sphverify.stress.stability_map")
+    sm = importlib.import_module("sphverify.experiments.stability_map")
 
     out = tmp_path / "again"
     shutil.copytree(tiny, out)
