@@ -30,7 +30,9 @@ max |e_a| over the set, L2 the root mean square over the set. Poiseuille
 frozen arrangement, :math:`\nu L u + G = 0` solved directly (the operator's
 sparse matrix, ``ScatterChannel.matrix``, and ``scipy.sparse.linalg.spsolve``).
 
-Returned dict (JSON-serialisable; every row flat)::
+The studies return :class:`DisorderStudy` / :class:`FewNeighboursStudy` (frozen, one
+attribute per key below; rows are :class:`LaplacianRow`, :class:`PoiseuilleRow` and
+:class:`Crossover`); their ``as_dict()`` is JSON-serialisable, every row flat::
 
     {"meta": {"study": "disorder" | "few-neighbours", "level": "quick" | "full", "h": ..., "L": 2.0, "B": 1.0,
               "volumes": "kernel-sum" | "lattice", "seeds": [...], "ffp_disorder": bool,
@@ -72,25 +74,31 @@ Means and standard deviations (ddof = 1; 0 for one seed) are over seeds.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.sparse.linalg import spsolve
 
-from .._validate import positive
+from .._validate import choice, positive
 from ..errors import InputError
 from ..fields import FIELDS
 from ..kernels import KERNELS
+from ..operators import OPERATORS
 from ..scenes.poiseuille import PoiseuilleScene
 from ..solver._scatter_jit import neighbour_pairs, shifting_step
 from ..solver._walls_jit import build_sources
 from ..solver.lattice import Lattice
 from ..solver.scatter import VOLUMES, ScatterChannel
+from ..walls import WALLS, is_discrete
 from ..walls._jit import GP_U0M
 
 __all__ = ["LEVELS", "disorder_study", "few_neighbours_study", "perturbed_lattice", "perturb",
-           "relaxed_arrangement", "field_errors", "poiseuille_steady", "CROSSOVER_THRESHOLD", "ROUNDING"]
+           "relaxed_arrangement", "field_errors", "poiseuille_steady", "FieldErrors", "PoiseuilleMetrics",
+           "LaplacianRow", "PoiseuilleRow", "Crossover", "DisorderStudy", "FewNeighboursStudy",
+           "CROSSOVER_THRESHOLD", "ROUNDING"]
 
 #: Presets of the two studies; arguments left at None take the level's value.
 LEVELS = {
@@ -105,18 +113,271 @@ LEVELS = {
 #: A wall error within this factor of the bulk (discretization) error counts as dominated by it.
 CROSSOVER_THRESHOLD = 2.0
 
-_WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda")
-_OPERATORS = ("mvt", "mcgvt")
+
+# ------------------------------------------------------------------ results
+class _Record:
+    """``as_dict()`` of a flat frozen dataclass: its fields in order (the JSON layout)."""
+
+    def as_dict(self) -> dict:
+        """The fields as a dict, in their order (JSON-serialisable)."""
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class FieldErrors(_Record):
+    """Errors of one manufactured field on one arrangement (:func:`field_errors`).
+
+    Attributes
+    ----------
+    error_wall_linf, error_wall_l2 : float
+        Max |e_a| and rms of e_a over the wall layer (y < h, the bottom wall).
+    error_bulk_linf, error_bulk_l2 : float
+        The same over the bulk (at least one kernel support from both walls).
+    error_ref_linf, error_ref_l2 : float
+        The same for the bulk reference (the wall's local Taylor field; see :func:`field_errors`).
+    """
+
+    error_wall_linf: float
+    error_wall_l2: float
+    error_bulk_linf: float
+    error_bulk_l2: float
+    error_ref_linf: float
+    error_ref_l2: float
+
+
+@dataclass(frozen=True)
+class PoiseuilleMetrics(_Record):
+    """The Poiseuille steady state on one frozen arrangement (:func:`poiseuille_steady`).
+
+    Attributes
+    ----------
+    ek_deviation : float
+        (E - E_ex)/E_ex, E = 1/2 sum V_a u_a^2 and E_ex the same sum of the exact profile.
+    ek_deviation_continuum : float
+        (E - E_0)/E_0 against the scene's continuum kinetic energy E_0.
+    profile_error_linf, profile_error_l2 : float
+        Max and rms of |u_a - u(y_a)| / U0.
+    """
+
+    ek_deviation: float
+    ek_deviation_continuum: float
+    profile_error_linf: float
+    profile_error_l2: float
+
+
+@dataclass(frozen=True)
+class LaplacianRow(_Record):
+    """One row of a study: an arrangement x kernel x wall x operator x field x eps x dx/h, over seeds.
+
+    ``_mean`` and ``_std`` are the mean and standard deviation (ddof = 1; 0 for one seed) over seeds.
+
+    Attributes
+    ----------
+    arrangement : {"lattice", "relaxed"}
+        Perturbed lattice or particle-shifting arrangement.
+    kernel, wall, operator, field : str
+        Ids.
+    eps : float or None
+        Displacement amplitude in units of dx/2 (None for ``relaxed``).
+    dx_over_h : float
+        Nominal spacing over h.
+    h : float
+        Smoothing length.
+    n_seeds : int
+        Number of seeds (arrangements) averaged.
+    n_particles : float
+        Fluid particles (mean over seeds).
+    neighbours_mean : float
+        Mean neighbour count of the bulk particles, self excluded (mean over seeds).
+    volume_sum_rel_mean : float
+        sum V_a / (L B) - 1.
+    density_spread_mean, density_spread_std : float
+        Std of dx^2 sum_b W_ab over the bulk (a measure of the disorder).
+    error_wall_linf_mean, error_wall_linf_std, error_wall_l2_mean, error_wall_l2_std : float
+        :class:`FieldErrors` of the wall layer.
+    error_bulk_linf_mean, error_bulk_linf_std, error_bulk_l2_mean, error_bulk_l2_std : float
+        :class:`FieldErrors` of the bulk.
+    error_ref_linf_mean, error_ref_linf_std, error_ref_l2_mean, error_ref_l2_std : float
+        :class:`FieldErrors` of the bulk reference.
+    ratio_wall_bulk_linf, ratio_wall_bulk_l2, ratio_wall_ref_l2 : float
+        error_wall_linf_mean / error_bulk_linf_mean, error_wall_l2_mean / error_bulk_l2_mean,
+        error_wall_l2_mean / error_ref_l2_mean.
+    """
+
+    arrangement: str
+    kernel: str
+    wall: str
+    operator: str
+    field: str
+    eps: float | None
+    dx_over_h: float
+    h: float
+    n_seeds: int
+    n_particles: float
+    neighbours_mean: float
+    volume_sum_rel_mean: float
+    density_spread_mean: float
+    density_spread_std: float
+    error_wall_linf_mean: float
+    error_wall_linf_std: float
+    error_wall_l2_mean: float
+    error_wall_l2_std: float
+    error_bulk_linf_mean: float
+    error_bulk_linf_std: float
+    error_bulk_l2_mean: float
+    error_bulk_l2_std: float
+    error_ref_linf_mean: float
+    error_ref_linf_std: float
+    error_ref_l2_mean: float
+    error_ref_l2_std: float
+    ratio_wall_bulk_linf: float
+    ratio_wall_bulk_l2: float
+    ratio_wall_ref_l2: float
+
+
+@dataclass(frozen=True)
+class PoiseuilleRow(_Record):
+    """One Poiseuille row of a study: an arrangement x kernel x wall x operator x eps x dx/h, over seeds.
+
+    Attributes
+    ----------
+    arrangement, kernel, wall, operator, eps, dx_over_h, h, n_seeds
+        As :class:`LaplacianRow`.
+    ek_deviation_mean, ek_deviation_std : float
+        :attr:`PoiseuilleMetrics.ek_deviation` over seeds.
+    ek_deviation_continuum_mean, ek_deviation_continuum_std : float
+        :attr:`PoiseuilleMetrics.ek_deviation_continuum` over seeds.
+    profile_error_linf_mean, profile_error_linf_std, profile_error_l2_mean, profile_error_l2_std : float
+        The profile errors over seeds.
+    """
+
+    arrangement: str
+    kernel: str
+    wall: str
+    operator: str
+    eps: float | None
+    dx_over_h: float
+    h: float
+    n_seeds: int
+    ek_deviation_mean: float
+    ek_deviation_std: float
+    ek_deviation_continuum_mean: float
+    ek_deviation_continuum_std: float
+    profile_error_linf_mean: float
+    profile_error_linf_std: float
+    profile_error_l2_mean: float
+    profile_error_l2_std: float
+
+
+@dataclass(frozen=True)
+class Crossover:
+    """Where the wall error becomes dominated by discretization (:func:`few_neighbours_study`).
+
+    Attributes
+    ----------
+    kernel, wall, operator, field : str
+        Ids.
+    eps : float
+        Displacement amplitude (lattice arrangements only).
+    threshold : float
+        The ratio ``ratio_wall_ref_l2`` at which the crossover is declared.
+    dx_over_h : float or None
+        Smallest dx/h with ``ratio_wall_ref_l2 <= threshold``; None if none (or `exact`).
+    exact : bool
+        Every wall error is rounding (< :data:`ROUNDING`): no crossover then.
+    ratios : tuple of (float, float)
+        (dx/h, ratio_wall_ref_l2) in increasing dx/h.
+    """
+
+    kernel: str
+    wall: str
+    operator: str
+    field: str
+    eps: float
+    threshold: float
+    dx_over_h: float | None
+    exact: bool
+    ratios: tuple
+
+    def as_dict(self) -> dict:
+        """The JSON record (``ratios`` as a list of [dx_over_h, ratio] lists)."""
+        return {**dataclasses.asdict(self), "ratios": [list(p) for p in self.ratios]}
+
+
+@dataclass(frozen=True)
+class DisorderStudy:
+    """The result of :func:`disorder_study`.
+
+    Attributes
+    ----------
+    meta : dict
+        The settings and the stated choices (layout in the module docstring), JSON-serialisable.
+    rows : tuple of LaplacianRow
+        The Laplacian errors.
+    poiseuille : tuple of PoiseuilleRow
+        The Poiseuille steady states (empty without them).
+    """
+
+    meta: dict
+    rows: tuple
+    poiseuille: tuple
+
+    def as_dict(self) -> dict:
+        """``{"meta", "rows", "poiseuille"}`` (the layout in the module docstring)."""
+        return {"meta": dict(self.meta), "rows": [r.as_dict() for r in self.rows],
+                "poiseuille": [p.as_dict() for p in self.poiseuille]}
+
+
+@dataclass(frozen=True)
+class FewNeighboursStudy(DisorderStudy):
+    """The result of :func:`few_neighbours_study`: a :class:`DisorderStudy` with its crossovers.
+
+    Attributes
+    ----------
+    meta, rows, poiseuille
+        As :class:`DisorderStudy`.
+    crossover : tuple of Crossover
+        Per kernel x wall x operator x field x eps.
+    """
+
+    crossover: tuple
+
+    def as_dict(self) -> dict:
+        """``{"meta", "rows", "poiseuille", "crossover"}`` (the layout in the module docstring)."""
+        return {**super().as_dict(), "crossover": [c.as_dict() for c in self.crossover]}
+
 
 
 # ------------------------------------------------------------------ arrangements
 def perturb(x, y, eps, dx, rng, inside):
     """Add displacements uniform in [-eps dx/2, eps dx/2]^2; redraw (both components) where ``inside`` fails.
 
-    ``inside(idx, y_new)`` is a boolean array: True where the displaced
-    particles ``idx`` are allowed at heights ``y_new``. Offending particles are
-    redrawn until none is left (never clipped). The first draw is
+    Offending particles are redrawn until none is left (never clipped). The first draw is
     ``rng.uniform(-a, a, size=(n, 2))``, a = eps dx / 2; redraws follow in order.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (n,)
+        Positions before the displacement.
+    eps : float
+        Amplitude in units of dx/2, >= 0.
+    dx : float
+        Lattice spacing.
+    rng : numpy.random.Generator
+        The source of the draws.
+    inside : callable
+        ``inside(idx, y_new)`` is a boolean array: True where the displaced particles
+        ``idx`` are allowed at heights ``y_new``.
+
+    Returns
+    -------
+    x, y : ndarray, shape (n,)
+        The displaced positions (x not wrapped).
+
+    Raises
+    ------
+    InputError
+        When 1000 rounds of redraws leave particles outside (eps too large).
     """
     a = 0.5 * eps * dx
     d = rng.uniform(-a, a, size=(x.size, 2))
@@ -143,12 +404,15 @@ def perturbed_lattice(lattice, eps, seed, *, ffp_disorder=False, ffp=None):
     Parameters
     ----------
     lattice : Lattice
+        The channel lattice whose fluid particles are displaced.
     eps : float
         Displacement amplitude in units of dx/2 (uniform in [-eps dx/2, eps dx/2]^2), >= 0.
     seed : int
         Seed of ``numpy.random.default_rng``; the fluid draws come first, then the FFP draws.
     ffp_disorder : bool
-        Also displace the FFP rows ``ffp`` (x, y, kind), keeping them beyond their walls.
+        Also displace the FFP rows `ffp`, keeping them beyond their walls.
+    ffp : tuple (x, y, kind), optional
+        The FFP rows (``Lattice.ffp_rows()``; kind 1 at the bottom wall).
 
     Returns
     -------
@@ -181,6 +445,21 @@ def relaxed_arrangement(lattice, kernel, seed, *, iterations=80, beta=0.25, max_
     images at both walls (which keep particles off the walls), each step at
     most ``max_step * dx`` long (Lind et al. 2012, J. Comput. Phys. 231:1499, eq. 11,
     with a fixed diffusion coefficient).
+
+    Parameters
+    ----------
+    lattice : Lattice
+        The channel lattice (its size, h, spacing and neighbour grid).
+    kernel : str or Kernel
+        The kernel of C.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    iterations : int
+        Shifting steps.
+    beta : float
+        The shifting coefficient, in units of h^2.
+    max_step : float
+        Longest step, in units of dx.
 
     Returns
     -------
@@ -215,7 +494,7 @@ def _norms(e):
     return float(np.max(np.abs(e))), float(np.sqrt(np.mean(e * e)))
 
 
-def field_errors(sc: ScatterChannel, field) -> dict:
+def field_errors(sc: ScatterChannel, field) -> FieldErrors:
     r"""Errors of (L f)_a - f''(y_a) over the wall layer (y < h), the bulk, and the bulk reference.
 
     The *reference* is the bulk error of the wall's local Taylor field
@@ -228,9 +507,16 @@ def field_errors(sc: ScatterChannel, field) -> dict:
     the linear-field error, and the bulk of the quadratic has f' ~ 1/2 where
     the wall layer has f' < h.
 
+    Parameters
+    ----------
+    sc : ScatterChannel
+        The arrangement and its operator.
+    field : str or Field
+        The manufactured field (``FIELDS`` id or model).
+
     Returns
     -------
-    dict
+    FieldErrors
         ``error_{wall,bulk,ref}_{linf,l2}`` (L-inf and rms over the set).
     """
     f = FIELDS.resolve(field, "field")
@@ -244,18 +530,29 @@ def field_errors(sc: ScatterChannel, field) -> dict:
     wl, w2 = _norms(e[y < lat.h])
     bl, b2 = _norms(e[bulk])
     rl, r2 = _norms(ref)
-    return {"error_wall_linf": wl, "error_wall_l2": w2, "error_bulk_linf": bl, "error_bulk_l2": b2,
-            "error_ref_linf": rl, "error_ref_l2": r2}
+    return FieldErrors(error_wall_linf=wl, error_wall_l2=w2, error_bulk_linf=bl, error_bulk_l2=b2,
+                       error_ref_linf=rl, error_ref_l2=r2)
 
 
 def poiseuille_steady(sc: ScatterChannel, scene=None):
     r"""Steady state of :math:`\nu L u + G = 0` on the frozen arrangement, by a sparse direct solve.
 
-    Returns ``(u, metrics)``: u at the particles and a dict with ``ek_deviation``
-    ((E - E_ex)/E_ex with E = 1/2 sum V_a u_a^2 and E_ex the same sum of the exact
-    profile), ``ek_deviation_continuum`` (against E_0 of the scene) and the
-    profile errors ``profile_error_linf`` / ``profile_error_l2`` (max and rms of
-    |u_a - u(y_a)|, over U0).
+    Parameters
+    ----------
+    sc : ScatterChannel
+        The frozen arrangement and its operator.
+    scene : PoiseuilleScene, optional
+        The flow (default ``PoiseuilleScene()``: nu = 1/sqrt(80), G = 1, B = 1).
+
+    Returns
+    -------
+    u : ndarray
+        The steady velocity at the particles.
+    metrics : PoiseuilleMetrics
+        ``ek_deviation`` ((E - E_ex)/E_ex with E = 1/2 sum V_a u_a^2 and E_ex the same sum
+        of the exact profile), ``ek_deviation_continuum`` (against E_0 of the scene) and
+        the profile errors ``profile_error_linf`` / ``profile_error_l2`` (max and rms of
+        |u_a - u(y_a)|, over U0).
     """
     sc_ = scene or PoiseuilleScene()
     A, r = sc.matrix(sc_.U_bottom, sc_.U_top)
@@ -265,8 +562,9 @@ def poiseuille_steady(sc: ScatterChannel, scene=None):
     ek = 0.5 * float(np.sum(V * u * u))
     ek_ex = 0.5 * float(np.sum(V * ue * ue))
     d = np.abs(u - ue) / sc_.U0
-    return u, {"ek_deviation": ek / ek_ex - 1.0, "ek_deviation_continuum": ek / sc_.kinetic_energy_exact() - 1.0,
-               "profile_error_linf": float(d.max()), "profile_error_l2": float(np.sqrt(np.mean(d * d)))}
+    return u, PoiseuilleMetrics(ek_deviation=ek / ek_ex - 1.0,
+                                ek_deviation_continuum=ek / sc_.kinetic_energy_exact() - 1.0,
+                                profile_error_linf=float(d.max()), profile_error_l2=float(np.sqrt(np.mean(d * d))))
 
 
 def _stats(values):
@@ -274,8 +572,8 @@ def _stats(values):
     return float(np.mean(a)), float(np.std(a, ddof=1)) if a.size > 1 else 0.0
 
 
-def _aggregate(samples):
-    """{row key: list of metric dicts} -> flat rows with _mean and _std of each metric."""
+def _aggregate(samples, row_type):
+    """{row key: list of metric dicts} -> `row_type` rows with _mean and _std of each metric."""
     rows = []
     for key, items in samples.items():
         row = dict(key)
@@ -292,14 +590,12 @@ def _aggregate(samples):
             row["ratio_wall_bulk_linf"] = row["error_wall_linf_mean"] / row["error_bulk_linf_mean"]
             row["ratio_wall_bulk_l2"] = row["error_wall_l2_mean"] / row["error_bulk_l2_mean"]
             row["ratio_wall_ref_l2"] = row["error_wall_l2_mean"] / row["error_ref_l2_mean"]
-        rows.append(row)
-    return rows
+        rows.append(row_type(**row))
+    return tuple(rows)
 
 
 def _resolve(level, **given):
-    if level not in LEVELS:
-        raise InputError(f"`level` must be one of {', '.join(LEVELS)}, got {level!r}")
-    preset = LEVELS[level]
+    preset = LEVELS[choice("level", level, LEVELS)]
     return {k: (preset[k] if v is None else v) for k, v in given.items()}
 
 
@@ -313,8 +609,7 @@ def _tuple(name, v, kind=float):
 def _run(arrangements, kernels, walls, operators, fields, h, dx_over_h, volumes, ffp_disorder, poiseuille,
          relaxed_seeds, relax_iterations, poiseuille_min_dx_over_h=0.0):
     """Shared loop of both studies; returns (rows, poiseuille_rows), aggregated over seeds."""
-    if volumes not in VOLUMES:
-        raise InputError(f"`volumes` must be one of {', '.join(VOLUMES)}, got {volumes!r}")
+    choice("volumes", volumes, VOLUMES)
     lap, poi = {}, {}
     for kernel in kernels:
         kern = KERNELS.resolve(kernel, "kernel")
@@ -343,11 +638,11 @@ def _run(arrangements, kernels, walls, operators, fields, h, dx_over_h, volumes,
                         tail = (("eps", eps), ("dx_over_h", r), ("h", h))
                         for field in fields:
                             key = base + (("field", field),) + tail
-                            lap.setdefault(key, []).append({**common, **field_errors(sc, field)})
+                            lap.setdefault(key, []).append({**common, **field_errors(sc, field).as_dict()})
                         if poiseuille and r >= poiseuille_min_dx_over_h:
                             _, m = poiseuille_steady(sc)
-                            poi.setdefault(base + tail, []).append(m)
-    return _aggregate(lap), _aggregate(poi)
+                            poi.setdefault(base + tail, []).append(m.as_dict())
+    return _aggregate(lap, LaplacianRow), _aggregate(poi, PoiseuilleRow)
 
 
 def _meta(study, level, h, volumes, seeds, ffp_disorder, **extra):
@@ -362,17 +657,25 @@ def _meta(study, level, h, volumes, seeds, ffp_disorder, **extra):
             else "dx^2 for every source", **extra}
 
 
-def disorder_study(fields=("linear", "quadratic"), walls=_WALLS, operators=_OPERATORS, kernel="gaussian3",
+def _models(walls, operators):
+    """The walls (default: every wall the solvers accept) and operators (default: all) of a study."""
+    return (tuple(WALLS.ids(where=is_discrete)) if walls is None else tuple(walls),
+            tuple(OPERATORS.ids()) if operators is None else tuple(operators))
+
+
+def disorder_study(fields=("linear", "quadratic"), walls=None, operators=None, kernel="gaussian3",
                    h=None, dx_over_h=None, eps=None, seeds=None, volumes="kernel-sum", *, level="full",
-                   poiseuille=True, relaxed=True, ffp_disorder=False) -> dict:
+                   poiseuille=True, relaxed=True, ffp_disorder=False) -> DisorderStudy:
     r"""Errors of the discrete Laplacian and of the Poiseuille steady state on disordered particles.
 
     Parameters
     ----------
     fields : sequence of str
         Manufactured fields (``FIELDS`` ids; the paper's ``linear`` and ``quadratic``).
-    walls, operators : sequence of str
-        Wall models and viscous operators.
+    walls : sequence of str, optional
+        Wall models (default: every wall the solvers accept, ``WALLS.ids(where=is_discrete)``).
+    operators : sequence of str, optional
+        Viscous operators (default: all, ``OPERATORS.ids()``).
     kernel : str
         Kernel id (default ``gaussian3``).
     h : float, optional
@@ -384,6 +687,7 @@ def disorder_study(fields=("linear", "quadratic"), walls=_WALLS, operators=_OPER
     seeds : iterable of int, optional
         Seeds (full: range(8), quick: range(3)); the same arrangement serves every wall and operator.
     volumes : {"kernel-sum", "lattice"}
+        Particle volumes (module docstring).
     level : {"quick", "full"}
         Preset of the arguments left at None.
     poiseuille : bool
@@ -395,8 +699,8 @@ def disorder_study(fields=("linear", "quadratic"), walls=_WALLS, operators=_OPER
 
     Returns
     -------
-    dict
-        ``{"meta", "rows", "poiseuille"}``, layout in the module docstring.
+    DisorderStudy
+        ``meta``, ``rows`` and ``poiseuille``; ``as_dict()`` has the layout in the module docstring.
 
     Raises
     ------
@@ -410,12 +714,12 @@ def disorder_study(fields=("linear", "quadratic"), walls=_WALLS, operators=_OPER
     seeds = _tuple("seeds", p["seeds"], int)
     clock = time.perf_counter()
     arrangements = [(e, s) for e in epss for s in (seeds if e > 0 else seeds[:1])]   # eps = 0 is deterministic
-    rows, poi = _run(arrangements, (kernel,), tuple(walls), tuple(operators),
-                     tuple(fields), h, dxh, volumes, ffp_disorder, poiseuille, seeds if relaxed else (),
-                     LEVELS[level]["relax_iterations"])
+    walls, operators = _models(walls, operators)
+    rows, poi = _run(arrangements, (kernel,), walls, operators, tuple(fields), h, dxh, volumes, ffp_disorder,
+                     poiseuille, seeds if relaxed else (), LEVELS[level]["relax_iterations"])
     meta = _meta("disorder", level, h, volumes, seeds, ffp_disorder, kernel=KERNELS.resolve(kernel).id,
                  eps=list(epss), dx_over_h=list(dxh), wall_time=time.perf_counter() - clock)
-    return {"meta": meta, "rows": rows, "poiseuille": poi}
+    return DisorderStudy(meta=meta, rows=rows, poiseuille=poi)
 
 
 #: Errors below this are rounding: a wall model "exact" there has no crossover to speak of.
@@ -425,25 +729,24 @@ ROUNDING = 1e-10
 def _crossovers(rows, threshold):
     groups = {}
     for r in rows:
-        if r["arrangement"] != "lattice":
+        if r.arrangement != "lattice":
             continue
-        key = (r["kernel"], r["wall"], r["operator"], r["field"], r["eps"])
-        groups.setdefault(key, []).append((r["dx_over_h"], r["ratio_wall_ref_l2"], r["error_wall_linf_mean"]))
+        key = (r.kernel, r.wall, r.operator, r.field, r.eps)
+        groups.setdefault(key, []).append((r.dx_over_h, r.ratio_wall_ref_l2, r.error_wall_linf_mean))
     out = []
     for (kern, wall, op, field, eps), pts in groups.items():
         pts.sort()
         exact = all(e < ROUNDING for _, _, e in pts)
         hit = None if exact else next((d for d, q, _ in pts if q <= threshold), None)
-        out.append({"kernel": kern, "wall": wall, "operator": op, "field": field, "eps": eps,
-                    "threshold": threshold, "dx_over_h": hit, "exact": exact,
-                    "ratios": [[d, q] for d, q, _ in pts]})
-    return out
+        out.append(Crossover(kernel=kern, wall=wall, operator=op, field=field, eps=eps, threshold=threshold,
+                             dx_over_h=hit, exact=exact, ratios=tuple((d, q) for d, q, _ in pts)))
+    return tuple(out)
 
 
-def few_neighbours_study(fields=("linear", "quadratic"), walls=_WALLS, operators=_OPERATORS,
+def few_neighbours_study(fields=("linear", "quadratic"), walls=None, operators=None,
                          kernels=("gaussian3", "wendland-c2", "cubic-spline"), h=None, dx_over_h=None, eps=None,
                          seeds=None, volumes="kernel-sum", *, level="full", poiseuille=True,
-                         threshold=CROSSOVER_THRESHOLD, poiseuille_min_dx_over_h=0.4) -> dict:
+                         threshold=CROSSOVER_THRESHOLD, poiseuille_min_dx_over_h=0.4) -> FewNeighboursStudy:
     r"""The errors of :func:`disorder_study` as dx/h grows to 1 (fewer neighbours), per kernel.
 
     At dx/h = 1 a particle has about 28 neighbours with ``gaussian3`` (support 3h)
@@ -456,7 +759,10 @@ def few_neighbours_study(fields=("linear", "quadratic"), walls=_WALLS, operators
 
     Parameters
     ----------
+    fields, walls, operators, h, volumes, level, poiseuille
+        As :func:`disorder_study`.
     kernels : sequence of str
+        Kernel ids, one set of rows each.
     dx_over_h : sequence of float, optional
         full: 0.25, 0.4, 0.5, 0.625, 0.8, 1.0; quick: 0.5, 0.625, 1.0 (at h = 0.1).
     eps : sequence of float, optional
@@ -468,12 +774,17 @@ def few_neighbours_study(fields=("linear", "quadratic"), walls=_WALLS, operators
     poiseuille_min_dx_over_h : float
         Poiseuille steady states only for dx/h at least this (the direct solve at
         dx/h = 0.25, h = 0.05 — 12800 unknowns, 5.4e6 nonzeros — takes ~50 s).
-    Others as :func:`disorder_study`.
 
     Returns
     -------
-    dict
-        ``{"meta", "rows", "poiseuille", "crossover"}``, layout in the module docstring.
+    FewNeighboursStudy
+        ``meta``, ``rows``, ``poiseuille`` and ``crossover``; ``as_dict()`` has the layout in the
+        module docstring.
+
+    Raises
+    ------
+    InputError
+        As :func:`disorder_study`, and a threshold that is not > 0.
     """
     p = _resolve(level, h=h, fn_dx_over_h=dx_over_h, fn_eps=eps, fn_seeds=seeds)
     h = positive("h", p["h"])
@@ -483,9 +794,10 @@ def few_neighbours_study(fields=("linear", "quadratic"), walls=_WALLS, operators
     threshold = positive("threshold", threshold)
     clock = time.perf_counter()
     arrangements = [(e, s) for e in epss for s in (seeds if e > 0 else seeds[:1])]   # eps = 0 is deterministic
-    rows, poi = _run(arrangements, tuple(kernels), tuple(walls), tuple(operators), tuple(fields), h, dxh, volumes,
+    walls, operators = _models(walls, operators)
+    rows, poi = _run(arrangements, tuple(kernels), walls, operators, tuple(fields), h, dxh, volumes,
                      False, poiseuille, (), 0, poiseuille_min_dx_over_h)
     meta = _meta("few-neighbours", level, h, volumes, seeds, False, kernels=[KERNELS.resolve(k).id for k in kernels],
                  eps=list(epss), dx_over_h=list(dxh), threshold=threshold,
                  poiseuille_min_dx_over_h=poiseuille_min_dx_over_h, wall_time=time.perf_counter() - clock)
-    return {"meta": meta, "rows": rows, "poiseuille": poi, "crossover": _crossovers(rows, threshold)}
+    return FewNeighboursStudy(meta=meta, rows=rows, poiseuille=poi, crossover=_crossovers(rows, threshold))

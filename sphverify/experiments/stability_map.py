@@ -45,22 +45,28 @@ Poiseuille, 0.1 % for MVT at dx/h = 0.5 (3-7 % at dx/h = 1). Running 3000 instea
 """
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import json
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, Mapping
 
 import numpy as np
 
-from ..errors import InputError
 from .._io import atomic_write_text
+from .._validate import choice, positive
+from ..errors import InputError
 from ..scenes import SCENES
 from ..scenes.simulate import simulate
 from ..solver.discrete import Channel
 from ..solver.stability import row_stability_bound, shear_shifts, stability_bound
 
-__all__ = ["stability_map", "stable_run", "von_neumann", "bisect_limit", "case_key",
-           "STEPS", "TOL", "PERTURBATION", "REL_WIDTH", "MORRIS_C", "SOLVERS"]
+__all__ = ["stability_map", "stability_cases", "measure_case", "stable_run", "von_neumann", "bisect_limit",
+           "case_key", "Trial", "Bisection", "ShearedBounds", "VonNeumann", "StabilityCase", "StabilityRecord",
+           "MapSettings", "StabilityMap", "STEPS", "TOL", "PERTURBATION", "REL_WIDTH", "MORRIS_C", "SOLVERS"]
 
 #: Steps of every trial run (the C/4 reference takes 4 STEPS).
 STEPS = 1000
@@ -78,48 +84,364 @@ SOLVERS = ("particles", "rows")
 #: stable run stays near the discrete steady state, which can differ from the exact one by O(U)
 #: (a large bulk bias with few neighbours), never by 1000 U.
 _GROSS = 1e3
+#: Lengths of the trial runs, as fractions of N (shorter runs first, see :func:`stable_run`).
+_STAGES = (0.1, 0.25, 0.5, 1.0)
 
 
+# ------------------------------------------------------------------------------------------ records
+@dataclass(frozen=True)
+class Trial:
+    """One trial run of the bisection (:func:`stable_run`).
+
+    Attributes
+    ----------
+    C : float
+        The time-step factor tried, dt = C h^2 / nu.
+    steps : int
+        N, the length of the full trial run (its C/4 reference takes 4N).
+    stable : bool
+        d(C) / U <= tol (module docstring).
+    diverged : bool
+        A stage of the run produced a non-finite velocity.
+    distance : float or None
+        d(C) / U; None when the run was stopped before its reference run.
+    spread : float or None
+        Largest spread of the velocity within a lattice row, over U, at the end of the run
+        (None when it diverged).
+    spread_ref : float or None
+        The same for the C/4 reference run (None when it was not run).
+    stopped_at : int or None
+        The stage (steps) at which the run diverged or exceeded 1000 U; None when it ran N steps.
+    """
+
+    C: float
+    steps: int
+    stable: bool = False
+    diverged: bool = False
+    distance: float | None = None
+    spread: float | None = None
+    spread_ref: float | None = None
+    stopped_at: int | None = None
+
+    def as_dict(self) -> dict:
+        """The JSON record: ``{"C", "steps", "stable", "diverged", "distance", "spread", "spread_ref",
+        "stopped_at"}``."""
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class Bisection:
+    """The bracket :func:`bisect_limit` found.
+
+    Attributes
+    ----------
+    lo : float
+        The largest stable C tried (0.0 when none was found).
+    hi : float
+        The smallest unstable C above `lo` (``math.inf`` when none was found).
+    trials : tuple of Trial
+        Every trial, in the order run.
+    """
+
+    lo: float
+    hi: float
+    trials: tuple
+
+
+@dataclass(frozen=True)
+class ShearedBounds:
+    """The von Neumann bounds over sheared configurations of the lattice (:func:`von_neumann`).
+
+    Attributes
+    ----------
+    samples : int
+        Number of sheared configurations.
+    t_end : float
+        The run length the shifts are sampled over.
+    all_kx_min, all_kx_max : float
+        Smallest and largest bound over every x-wavenumber (the particle solver's).
+    rows_min, rows_max : float
+        Smallest and largest k_x = 0 bound (the row solver's).
+    """
+
+    samples: int
+    t_end: float
+    all_kx_min: float
+    all_kx_max: float
+    rows_min: float
+    rows_max: float
+
+    def as_dict(self) -> dict:
+        """The JSON record of the six fields."""
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class VonNeumann:
+    """The von Neumann estimates of one case (:func:`von_neumann`).
+
+    Attributes
+    ----------
+    all_kx : float
+        The bound over every x-wavenumber (the particle solver's estimate).
+    rows : float
+        The k_x = 0 bound (the row-reduced solver's estimate).
+    kx_critical : float
+        The x-wavenumber of the critical mode.
+    row_critical : int
+        The lattice row where the critical mode peaks (``StabilityBound.row``).
+    kx : tuple of float
+        Every x-wavenumber of the lattice.
+    per_kx : tuple of float
+        The bound of each of `kx`.
+    sheared : ShearedBounds or None
+        The bounds over the sheared configurations; None without samples.
+    """
+
+    all_kx: float
+    rows: float
+    kx_critical: float
+    row_critical: int
+    kx: tuple
+    per_kx: tuple
+    sheared: ShearedBounds | None = None
+
+    def as_dict(self) -> dict:
+        """The JSON record; ``sheared`` is ``{}`` without samples, ``kx`` and ``per_kx`` are lists."""
+        return {"all_kx": self.all_kx, "rows": self.rows, "kx_critical": self.kx_critical,
+                "row_critical": self.row_critical, "kx": list(self.kx), "per_kx": list(self.per_kx),
+                "sheared": self.sheared.as_dict() if self.sheared is not None else {}}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "VonNeumann":
+        """The inverse of :meth:`as_dict`.
+
+        Parameters
+        ----------
+        d : mapping
+            A record as :meth:`as_dict` writes it.
+        """
+        return cls(all_kx=d["all_kx"], rows=d["rows"], kx_critical=d["kx_critical"], row_critical=d["row_critical"],
+                   kx=tuple(d["kx"]), per_kx=tuple(d["per_kx"]),
+                   sheared=ShearedBounds(**d["sheared"]) if d["sheared"] else None)
+
+
+@dataclass(frozen=True)
+class StabilityCase:
+    """One case of a map: a point of the product scene x wall x operator x kernel x h x dx/h (x solver).
+
+    Attributes
+    ----------
+    scene, wall, operator, kernel : str
+        Ids (:data:`~sphverify.scenes.SCENES`, walls the solvers accept, ``mvt``/``mcgvt``, any kernel).
+    h : float
+        Smoothing length.
+    dx_over_h : float
+        Lattice spacing over h.
+    solver : {"particles", "rows"}
+        The solver measured.
+    """
+
+    scene: str
+    wall: str
+    operator: str
+    kernel: str
+    h: float
+    dx_over_h: float
+    solver: str
+
+    @property
+    def key(self) -> str:
+        """The case's key in the map (:func:`case_key`)."""
+        return case_key(self.scene, self.wall, self.operator, self.kernel, self.h, self.dx_over_h, self.solver)
+
+
+@dataclass(frozen=True)
+class StabilityRecord:
+    """The measured limit of one case, next to its estimates (:func:`measure_case`).
+
+    Attributes
+    ----------
+    scene, wall, operator, kernel, h, dx_over_h, solver
+        The case (:class:`StabilityCase`).
+    c_max : float
+        The largest stable C measured.
+    bracket : tuple (float, float or None)
+        (c_max, the smallest unstable C above it, None if none was found).
+    trials : tuple of Trial
+        Every trial of the bisection.
+    von_neumann : VonNeumann
+        The estimates (:func:`von_neumann`).
+    estimate : float
+        The solver's estimate: ``von_neumann.all_kx`` (particles) or ``von_neumann.rows``.
+    measured_over_estimate : float
+        c_max / estimate.
+    over_0125 : float
+        c_max / 0.125 (:data:`MORRIS_C`).
+    seconds : float
+        Wall time of the case.
+    """
+
+    scene: str
+    wall: str
+    operator: str
+    kernel: str
+    h: float
+    dx_over_h: float
+    solver: str
+    c_max: float
+    bracket: tuple
+    trials: tuple
+    von_neumann: VonNeumann
+    estimate: float
+    measured_over_estimate: float
+    over_0125: float
+    seconds: float
+
+    @property
+    def case(self) -> StabilityCase:
+        """The case measured."""
+        return StabilityCase(self.scene, self.wall, self.operator, self.kernel, self.h, self.dx_over_h,
+                             self.solver)
+
+    def as_dict(self) -> dict:
+        """The JSON record of the case (the layout of ``stability/<solver>.json``)."""
+        return {"scene": self.scene, "wall": self.wall, "operator": self.operator, "kernel": self.kernel,
+                "h": self.h, "dx_over_h": self.dx_over_h, "solver": self.solver, "c_max": self.c_max,
+                "bracket": list(self.bracket), "trials": [t.as_dict() for t in self.trials],
+                "von_neumann": self.von_neumann.as_dict(), "estimate": self.estimate,
+                "measured_over_estimate": self.measured_over_estimate, "over_0125": self.over_0125,
+                "seconds": self.seconds}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "StabilityRecord":
+        """The inverse of :meth:`as_dict` (a finished case read back from a map file).
+
+        Parameters
+        ----------
+        d : mapping
+            A record as :meth:`as_dict` writes it.
+        """
+        return cls(**{**d, "bracket": tuple(d["bracket"]), "trials": tuple(Trial(**t) for t in d["trials"]),
+                      "von_neumann": VonNeumann.from_dict(d["von_neumann"])})
+
+
+@dataclass(frozen=True)
+class MapSettings:
+    """The settings of a map; finished cases are reused only under equal settings.
+
+    Attributes
+    ----------
+    solver : {"particles", "rows"}
+        The solver measured.
+    steps : int
+        N, the steps of every trial run.
+    tol : float
+        Largest stable d(C) / U.
+    perturbation : float
+        Checkerboard amplitude in units of U.
+    rel_width : float
+        Bisection resolution: hi / lo <= 1 + rel_width.
+    shear_samples : int
+        Sheared configurations per case (0: none).
+    gross : float
+        A run beyond this (in U) is unstable without a reference run.
+    stages : tuple of float
+        Lengths of the trial runs as fractions of N.
+    reference : str
+        What the reference run is.
+    """
+
+    solver: str
+    steps: int
+    tol: float
+    perturbation: float
+    rel_width: float
+    shear_samples: int
+    gross: float = _GROSS
+    stages: tuple = _STAGES
+    reference: str = "C/4, same end time"
+
+    def as_dict(self) -> dict:
+        """The JSON record (``stages`` as a list)."""
+        return {**dataclasses.asdict(self), "stages": list(self.stages)}
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """A measured map (:func:`stability_map`).
+
+    Attributes
+    ----------
+    settings : MapSettings
+        The criterion and resolution of every case.
+    cases : mapping of str to StabilityRecord
+        The cases by key (:func:`case_key`): those reused from the file first, then the new ones
+        in the order of :func:`stability_cases`.
+    """
+
+    settings: MapSettings
+    cases: Mapping
+
+    def as_dict(self) -> dict:
+        """``{"settings": {...}, "cases": {key: record}}``, JSON-serialisable (the map file's layout)."""
+        return {"settings": self.settings.as_dict(), "cases": {k: r.as_dict() for k, r in self.cases.items()}}
+
+
+# ------------------------------------------------------------------------------------------ one trial
 def _velocity_scale(sc, channel) -> float:
     return float(np.max(np.abs(sc.steady(channel.lattice.y_rows))))
 
 
 def stable_run(scene, wall, operator, kernel, h, dx_over_h, dt_factor, *, solver="particles", steps=STEPS,
-               tol=TOL, perturbation=PERTURBATION, eta2=0.0) -> dict:
+               tol=TOL, perturbation=PERTURBATION, eta2=0.0) -> Trial:
     """One trial of the bisection: is the run at `dt_factor` stable?
 
     Parameters
     ----------
-    scene, wall, operator, kernel, h, dx_over_h, eta2
-        As :func:`sphverify.simulate`.
+    scene, wall, operator, kernel : str or model
+        The scene, wall model, operator and kernel, as :func:`sphverify.simulate`.
+    h : float
+        Smoothing length, > 0.
+    dx_over_h : float
+        Lattice spacing over h.
     dt_factor : float
         C, > 0.
     solver : {"particles", "rows"}
+        The solver run.
     steps : int
         N, the number of steps of the run at C (its C/4 reference takes 4N).
     tol : float
         Largest stable d(C) / U (module docstring).
     perturbation : float
         Checkerboard amplitude in units of U.
+    eta2 : float
+        The regularisation of the operators, as :func:`sphverify.simulate`.
 
     Returns
     -------
-    dict
-        ``{"C", "stable", "diverged", "distance", "spread", "spread_ref", "steps", "stopped_at"}``;
+    Trial
         ``distance`` is d(C)/U (None when the run diverged or its velocity exceeded
         1000 U, which is unstable without a reference run). The run is first made
         N/10, N/4 and N/2 steps long, and stopped (``stopped_at``) at the first
         of these that diverged or exceeded 1000 U.
+
+    Raises
+    ------
+    InputError
+        When the C/4 reference run diverges (`dt_factor` far above any stable value).
     """
     sc = SCENES.resolve(scene, "scene")
     ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2)
     U = _velocity_scale(sc, ch)
+
     def run(c, n):
         t_end = n * c * h * h / sc.nu        # the C/4 reference: 4N steps to the same end time
         with np.errstate(all="ignore"):     # an unstable run may overflow before it turns non-finite
             try:
-                r = simulate(sc, wall, operator, kernel, h, dx_over_h, "steady", t_end, c, eta2=eta2,
-                             allow_unstable=True, solver=solver, perturbation=perturbation * U)
+                r = simulate(sc, wall, operator, kernel=kernel, h=h, dx_over_h=dx_over_h, start="steady",
+                             t_end=t_end, dt_factor=c, eta2=eta2, allow_unstable=True, solver=solver,
+                             perturbation=perturbation * U)
             except FloatingPointError:       # DivergedError: a non-finite velocity
                 return None
         if not (np.all(np.isfinite(r.u)) and math.isfinite(r.u_row_spread)):
@@ -130,63 +452,76 @@ def stable_run(scene, wall, operator, kernel, h, dx_over_h, dt_factor, *, solver
         with np.errstate(all="ignore"):
             return not max(float(np.max(np.abs(r.u))), r.u_row_spread) / U <= _GROSS
 
-    rec = {"C": float(dt_factor), "steps": int(steps), "stable": False, "diverged": False,
-           "distance": None, "spread": None, "spread_ref": None, "stopped_at": None}
+    C, steps = float(dt_factor), int(steps)
     # shorter runs first: a fast-growing mode is caught at 1000 U long before it reaches ~1e14 U,
     # where the x-offsets u t of the rows lose every digit (mod dx of a huge number is garbage)
     for n in [k for k in (steps // 10, steps // 4, steps // 2) if k > 0] + [steps]:
         r = run(dt_factor, n)
         if r is None or gross(r):
-            rec["diverged"] = r is None
-            rec["stopped_at"] = n
-            if r is not None:
-                rec["spread"] = r.u_row_spread / U
-            return rec
-    rec["spread"] = r.u_row_spread / U
+            return Trial(C, steps, diverged=r is None, stopped_at=n,
+                         spread=r.u_row_spread / U if r is not None else None)
     ref = run(dt_factor / 4.0, 4 * steps)
     if ref is None:
         raise InputError(f"the C/4 reference run at {dt_factor / 4:.4g} diverged: `dt_factor` "
                          f"{dt_factor!r} is far above any stable value")
-    rec["spread_ref"] = ref.u_row_spread / U
     d = max(float(np.max(np.abs(r.u - ref.u))), abs(r.u_row_spread - ref.u_row_spread)) / U
-    rec["distance"] = d
-    rec["stable"] = bool(d <= tol)
-    return rec
+    return Trial(C, steps, stable=bool(d <= tol), distance=d, spread=r.u_row_spread / U,
+                 spread_ref=ref.u_row_spread / U)
 
 
-def bisect_limit(is_stable, guess, *, rel_width=REL_WIDTH, start_width=0.05, max_trials=40):
+def bisect_limit(is_stable: Callable[[float], Trial], guess, *, rel_width=REL_WIDTH, start_width=0.05,
+                 max_trials=40) -> Bisection:
     """Bracket the largest stable C around `guess` and bisect (geometrically) to hi/lo <= 1 + rel_width.
 
-    `is_stable(C)` returns a trial record with a boolean ``"stable"``. Returns
-    ``(lo, hi, trials)``: lo the largest stable C tried, hi the smallest unstable
-    one above it (``math.inf`` if none was found within `max_trials`).
+    Parameters
+    ----------
+    is_stable : callable
+        ``is_stable(C)`` runs a trial and returns a :class:`Trial` (its ``stable`` decides).
+    guess : float
+        The estimate, > 0; the first bracket is guess * (1 -+ start_width).
+    rel_width : float
+        The bisection stops at hi / lo <= 1 + rel_width.
+    start_width : float
+        Half-width of the first bracket, relative; brackets expand by 4 start_width.
+    max_trials : int
+        At most this many trials.
+
+    Returns
+    -------
+    Bisection
+        lo the largest stable C tried, hi the smallest unstable one above it
+        (``math.inf`` if none was found within `max_trials`), and the trials.
     """
     trials = []
 
     def test(c):
         rec = is_stable(c)
         trials.append(rec)
-        return rec["stable"]
+        return rec.stable
+
+    def done(lo, hi):
+        return Bisection(lo, hi, tuple(trials))
 
     lo, hi = guess * (1.0 - start_width), guess * (1.0 + start_width)
     while not test(lo):                    # expand down until a stable C is found
         hi, lo = lo, lo * (1.0 - 4 * start_width)
         if len(trials) >= max_trials or lo < 1e-6 * guess:
-            return 0.0, hi, trials
-    if hi > lo * (1.0 + 1e-12) and not any(t["C"] == hi for t in trials):
+            return done(0.0, hi)
+    if hi > lo * (1.0 + 1e-12) and not any(t.C == hi for t in trials):
         while test(hi):                    # expand up until an unstable C is found
             lo, hi = hi, hi * (1.0 + 4 * start_width)
             if len(trials) >= max_trials:
-                return lo, math.inf, trials
+                return done(lo, math.inf)
     while hi / lo > 1.0 + rel_width and len(trials) < max_trials:
         mid = math.sqrt(lo * hi)
         if test(mid):
             lo = mid
         else:
             hi = mid
-    return lo, hi, trials
+    return done(lo, hi)
 
 
+# ------------------------------------------------------------------------------------------ estimates
 def _sample_times(t_end, n):
     # golden-ratio points of [0, t_end]: no resonance with the shear period of Couette (t = 1, 2)
     phi = (math.sqrt(5.0) - 1.0) / 2.0
@@ -194,24 +529,38 @@ def _sample_times(t_end, n):
 
 
 def von_neumann(scene, wall, operator, kernel, h, dx_over_h, *, shear_samples=8, steps=STEPS,
-                eta2=0.0) -> dict:
+                eta2=0.0) -> VonNeumann:
     """The von Neumann estimates of one case, unsheared and along the shearing of its run.
+
+    Parameters
+    ----------
+    scene, wall, operator, kernel : str or model
+        As :func:`sphverify.simulate`.
+    h : float
+        Smoothing length, > 0.
+    dx_over_h : float
+        Lattice spacing over h.
+    shear_samples : int
+        Number of sheared configurations (0: no sheared estimates).
+    steps : int
+        N: the configurations are sampled over the run of N steps at the unsheared all-k_x bound.
+    eta2 : float
+        The regularisation of the operators, as :func:`sphverify.simulate`.
 
     Returns
     -------
-    dict
+    VonNeumann
         ``all_kx``: the bound over every x-wavenumber (the particle solver's),
         ``rows``: the k_x = 0 bound (the row-reduced solver's), ``kx_critical``,
         ``kx`` and ``per_kx`` (the bound of each k_x), and ``sheared`` with the
         min / max of both bounds over `shear_samples` configurations of the
         lattice displaced by the steady profile at times in [0, t_end], t_end the
-        run length at the unsheared all-k_x bound (empty without samples).
+        run length at the unsheared all-k_x bound (None without samples).
     """
     sc = SCENES.resolve(scene, "scene")
     ch = Channel(wall, operator, kernel, h, dx_over_h, L=sc.L, B=sc.B, eta2=eta2)
     b = stability_bound(ch)
-    out = {"all_kx": b.dt_factor_max, "rows": b.dt_factor_rows, "kx_critical": b.kx, "row_critical": b.row,
-           "kx": list(b.kx_all), "per_kx": list(b.dt_factor_kx), "sheared": {}}
+    sheared = None
     if shear_samples:
         u_rows = sc.steady(ch.lattice.y_rows)
         t_end = steps * b.dt_factor_max * h * h / sc.nu
@@ -220,116 +569,160 @@ def von_neumann(scene, wall, operator, kernel, h, dx_over_h, *, shear_samples=8,
             rs, ws = shear_shifts(ch, u_rows, t, (sc.U_bottom, sc.U_top))
             alls.append(stability_bound(ch, row_shift=rs, wall_shift=ws).dt_factor_max)
             rows.append(row_stability_bound(ch, row_shift=rs, wall_shift=ws))
-        out["sheared"] = {"samples": shear_samples, "t_end": t_end, "all_kx_min": min(alls),
-                          "all_kx_max": max(alls), "rows_min": min(rows), "rows_max": max(rows)}
-    return out
+        sheared = ShearedBounds(samples=shear_samples, t_end=t_end, all_kx_min=min(alls), all_kx_max=max(alls),
+                                rows_min=min(rows), rows_max=max(rows))
+    return VonNeumann(all_kx=b.dt_factor_max, rows=b.dt_factor_rows, kx_critical=b.kx, row_critical=b.row,
+                      kx=tuple(b.kx_all), per_kx=tuple(b.dt_factor_kx), sheared=sheared)
 
 
+# ------------------------------------------------------------------------------------------ the map
 def case_key(scene, wall, operator, kernel, h, dx_over_h, solver) -> str:
-    """The case's key in the map: ``scene/wall/operator/kernel/h/dx_over_h/solver``."""
+    """The case's key in the map: ``scene/wall/operator/kernel/h/dx_over_h/solver``.
+
+    Parameters
+    ----------
+    scene, wall, operator, kernel : str
+        Ids.
+    h, dx_over_h : float
+        Smoothing length and dx/h (written with ``:g``).
+    solver : str
+        The solver measured.
+    """
     return f"{scene}/{wall}/{operator}/{kernel}/h={h:g}/dxh={dx_over_h:g}/{solver}"
 
 
-def _load(path, settings):
+def stability_cases(scenes, walls, operators, kernels, hs, dx_over_hs, *, solver="particles") -> tuple:
+    """The cases of a map: the product of the axes, the scene varying slowest and dx/h fastest.
+
+    Parameters
+    ----------
+    scenes, walls, operators, kernels : sequence of str
+        Ids.
+    hs, dx_over_hs : sequence of float
+        Smoothing lengths and dx/h.
+    solver : {"particles", "rows"}
+        The solver of every case.
+
+    Returns
+    -------
+    tuple of StabilityCase
+    """
+    return tuple(StabilityCase(sc, wall, op, kernel, float(h), float(r), solver)
+                 for sc, wall, op, kernel, h, r in itertools.product(scenes, walls, operators, kernels, hs,
+                                                                     dx_over_hs))
+
+
+def measure_case(case: StabilityCase, settings: MapSettings) -> StabilityRecord:
+    """Measure one case: its von Neumann estimates, then the bisection on trial runs from the solver's estimate.
+
+    Parameters
+    ----------
+    case : StabilityCase
+        The case (its ``solver`` is the one run).
+    settings : MapSettings
+        The criterion (``steps``, ``tol``, ``perturbation``), the bisection resolution
+        (``rel_width``) and the number of sheared configurations (``shear_samples``).
+
+    Returns
+    -------
+    StabilityRecord
+    """
+    clock = time.perf_counter()
+    vn = von_neumann(case.scene, case.wall, case.operator, case.kernel, case.h, case.dx_over_h,
+                     shear_samples=settings.shear_samples, steps=settings.steps)
+    estimate = vn.all_kx if case.solver == "particles" else vn.rows
+
+    def trial(c):
+        return stable_run(case.scene, case.wall, case.operator, case.kernel, case.h, case.dx_over_h, c,
+                          solver=case.solver, steps=settings.steps, tol=settings.tol,
+                          perturbation=settings.perturbation)
+
+    b = bisect_limit(trial, estimate, rel_width=settings.rel_width)
+    return StabilityRecord(**dataclasses.asdict(case), c_max=b.lo,
+                           bracket=(b.lo, b.hi if math.isfinite(b.hi) else None), trials=b.trials,
+                           von_neumann=vn, estimate=estimate, measured_over_estimate=b.lo / estimate,
+                           over_0125=b.lo / MORRIS_C, seconds=time.perf_counter() - clock)
+
+
+def _load(path, settings: MapSettings) -> dict:
+    """The finished cases of the map file at `path` if it was written with `settings`, else {}."""
     try:
         data = json.loads(Path(path).read_text())
     except (OSError, ValueError):
         return {}
-    if not isinstance(data, dict) or data.get("settings") != settings:
+    if not isinstance(data, dict) or data.get("settings") != settings.as_dict():
         return {}                           # other settings: nothing finished is reusable
     cases = data.get("cases")
-    return cases if isinstance(cases, dict) else {}
+    return {k: StabilityRecord.from_dict(r) for k, r in cases.items()} if isinstance(cases, dict) else {}
+
+
+def _write(path, settings: MapSettings, cases: dict) -> None:
+    atomic_write_text(Path(path), json.dumps(StabilityMap(settings, cases).as_dict(), indent=1))
 
 
 def stability_map(scenes, walls, operators, kernels, hs, dx_over_hs, *, solver="particles", steps=STEPS,
                   tol=TOL, perturbation=PERTURBATION, rel_width=REL_WIDTH, shear_samples=8, out=None,
-                  progress=None) -> dict:
+                  progress: Callable[[str, StabilityRecord], None] | None = None) -> StabilityMap:
     r"""Measured largest stable C per case, next to the von Neumann estimates and 0.125.
 
     Parameters
     ----------
     scenes, walls, operators, kernels : sequence of str
         Ids (``couette``/``poiseuille``; ``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda``;
-        ``mvt``, ``mcgvt``; any of ``KERNELS``). Every combination is one case.
+        ``mvt``, ``mcgvt``; any of ``KERNELS``). Every combination is one case
+        (:func:`stability_cases`).
     hs, dx_over_hs : sequence of float
         Smoothing lengths and dx/h (B/dx and L/dx must be integers).
     solver : {"particles", "rows"}
         The solver measured; its estimate is ``all_kx`` (particles) or ``rows``.
-    steps, tol, perturbation, rel_width
-        The stability criterion and the bisection resolution (module docstring).
+    steps : int
+        N, the steps of every trial run, >= 1.
+    tol : float
+        Largest stable d(C) / U, > 0 (module docstring).
+    perturbation : float
+        Checkerboard amplitude in units of U, > 0.
+    rel_width : float
+        Bisection resolution, > 0: hi / lo <= 1 + rel_width.
     shear_samples : int
         Sheared configurations per case for the sheared estimates (0: none).
     out : path-like, optional
         JSON file updated atomically after every case; cases already in it (same
         settings) are not recomputed, so an interrupted map loses nothing finished.
     progress : callable, optional
-        Called with (key, record) after each case.
+        Called with (key, record) after each case computed.
 
     Returns
     -------
-    dict
-        ``{"settings": {...}, "cases": {key: record}}``, JSON-serialisable. A record
-        holds the case's parameters, ``c_max`` (largest stable C measured),
-        ``bracket`` [lo, hi], ``trials``, ``von_neumann`` (:func:`von_neumann`),
-        ``estimate`` (the solver's bound), ``measured_over_estimate``,
-        ``over_0125`` (c_max / 0.125) and ``seconds``.
+    StabilityMap
+        Its ``as_dict()`` is ``{"settings": {...}, "cases": {key: record}}``, the layout
+        of the file `out`.
 
     Raises
     ------
     InputError
         Unknown solver, empty or invalid sequences, steps < 1, tol or perturbation <= 0.
     """
-    if solver not in SOLVERS:
-        raise InputError(f"unknown `solver` {solver!r}; valid: {', '.join(SOLVERS)}")
+    choice("solver", solver, SOLVERS)
     if int(steps) != steps or steps < 1:
         raise InputError(f"`steps` must be an integer >= 1, got {steps!r}")
-    for name, v in (("tol", tol), ("perturbation", perturbation), ("rel_width", rel_width)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise InputError(f"`{name}` must be finite and > 0, got {v!r}")
+    settings = MapSettings(solver=solver, steps=int(steps), tol=positive("tol", tol),
+                           perturbation=positive("perturbation", perturbation),
+                           rel_width=positive("rel_width", rel_width), shear_samples=int(shear_samples))
     axes = {"scenes": scenes, "walls": walls, "operators": operators, "kernels": kernels, "hs": hs,
             "dx_over_hs": dx_over_hs}
     for name, seq in axes.items():
         if isinstance(seq, str) or len(seq) == 0:
             raise InputError(f"`{name}` must be a non-empty sequence, got {seq!r}")
-    settings = {"solver": solver, "steps": int(steps), "tol": float(tol), "perturbation": float(perturbation),
-                "rel_width": float(rel_width), "shear_samples": int(shear_samples), "gross": _GROSS,
-                "stages": [0.1, 0.25, 0.5, 1.0], "reference": "C/4, same end time"}
     cases = _load(out, settings) if out is not None else {}
-    result = {"settings": settings, "cases": cases}
-    for sc_id in scenes:
-        for wall in walls:
-            for op in operators:
-                for kernel in kernels:
-                    for h in hs:
-                        for r in dx_over_hs:
-                            key = case_key(sc_id, wall, op, kernel, h, r, solver)
-                            if key in cases:
-                                continue
-                            rec = _measure(sc_id, wall, op, kernel, float(h), float(r), solver, int(steps),
-                                           float(tol), float(perturbation), float(rel_width),
-                                           int(shear_samples))
-                            cases[key] = rec
-                            if out is not None:
-                                atomic_write_text(Path(out), json.dumps(result, indent=1))
-                            if progress is not None:
-                                progress(key, rec)
+    for case in stability_cases(scenes, walls, operators, kernels, hs, dx_over_hs, solver=solver):
+        key = case.key
+        if key in cases:
+            continue
+        cases[key] = rec = measure_case(case, settings)
+        if out is not None:
+            _write(out, settings, cases)
+        if progress is not None:
+            progress(key, rec)
     if out is not None:
-        atomic_write_text(Path(out), json.dumps(result, indent=1))
-    return result
-
-
-def _measure(sc_id, wall, op, kernel, h, r, solver, steps, tol, perturbation, rel_width, shear_samples):
-    clock = time.perf_counter()
-    vn = von_neumann(sc_id, wall, op, kernel, h, r, shear_samples=shear_samples, steps=steps)
-    estimate = vn["all_kx"] if solver == "particles" else vn["rows"]
-
-    def trial(c):
-        return stable_run(sc_id, wall, op, kernel, h, r, c, solver=solver, steps=steps, tol=tol,
-                          perturbation=perturbation)
-
-    lo, hi, trials = bisect_limit(trial, estimate, rel_width=rel_width)
-    return {"scene": sc_id, "wall": wall, "operator": op, "kernel": kernel, "h": h, "dx_over_h": r,
-            "solver": solver, "c_max": lo, "bracket": [lo, hi if math.isfinite(hi) else None],
-            "trials": trials, "von_neumann": vn, "estimate": estimate,
-            "measured_over_estimate": lo / estimate, "over_0125": lo / MORRIS_C,
-            "seconds": time.perf_counter() - clock}
+        _write(out, settings, cases)
+    return StabilityMap(settings, dict(cases))

@@ -130,7 +130,7 @@ def _simulate_parser(sub):
 
 
 def _stress_parser(sub):
-    from .stress_cli import add_stress_parser
+    from ..cli.stress import add_parser as add_stress_parser
 
     add_stress_parser(sub)
 

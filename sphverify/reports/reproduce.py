@@ -185,7 +185,7 @@ def reproduce(out=DEFAULT_OUT, *, level="quick", ladder=None, jobs=1, force=Fals
                 continue
             entries.append(FigureEntry(f"figures/{spec.file}", spec.title, caption))
     if "solver" not in skipped:               # the Stability section: eigenvalue bounds, no runs
-        from .stress_cli import reproduce_stability_entry
+        from .stress import reproduce_stability_entry
 
         entries.append(FigureEntry(*reproduce_stability_entry(out, fig_dir)))
 

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from sphverify.reports.cli import main
-from sphverify.reports.stress_cli import STRESS_LEVELS
+from sphverify.experiments.stress_run import STRESS_LEVELS
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -59,13 +59,9 @@ def test_markdown_has_one_row_per_case_with_the_json_values(tiny):
     assert "![stability_rows](figures/stability_rows.png)" in md
 
 
-def test_disorder_studies_are_drawn_when_available(tiny):
+def test_disorder_studies_are_drawn(tiny):
+    # nothing inside sphverify is optional: the studies always run (a failure raises, see below)
     data = json.loads((tiny / "stress.json").read_text())
-    try:
-        import sphverify.experiments.disorder  # noqa: F401
-    except ImportError:
-        assert "unavailable" in data
-        return
     for name in ("disorder", "few_neighbours"):
         assert "error" not in data[name], data[name].get("error")
         assert len(data[name]["rows"]) > 0
@@ -91,6 +87,29 @@ def test_rerun_uses_the_finished_cases(tiny, tmp_path, monkeypatch):
     assert json.loads((out / "stress.json").read_text())["stability"] == old
 
 
+def test_a_failing_study_raises_after_the_maps_are_written(tiny, tmp_path, monkeypatch):
+    # no "not run" row: the study's own error propagates with its traceback; the finished maps are kept
+    import shutil
+
+    from sphverify.experiments import stress_run
+    from sphverify.reports.stress import stress_report
+
+    out = tmp_path / "failing"
+    shutil.copytree(tiny, out)
+    (out / "stress.json").unlink()
+
+    def broken(**kwargs):
+        raise RuntimeError("a bug in the study")
+
+    monkeypatch.setattr(stress_run, "few_neighbours_study", broken)
+    with pytest.raises(RuntimeError, match="a bug in the study"):
+        stress_report(out, level="tiny")
+    for solver in ("rows", "particles"):
+        assert json.loads((out / "stability" / f"{solver}.json").read_text()) == \
+            json.loads((tiny / "stability" / f"{solver}.json").read_text())
+    assert not (out / "stress.json").exists()
+
+
 def test_unwritable_out_is_an_input_error(tmp_path, capsys):
     blocker = tmp_path / "file"
     blocker.write_text("x")
@@ -99,7 +118,7 @@ def test_unwritable_out_is_an_input_error(tmp_path, capsys):
 
 
 def test_reproduce_stability_entry_uses_a_stress_run_in_the_same_directory(tiny, tmp_path):
-    from sphverify.reports.stress_cli import reproduce_stability_entry
+    from sphverify.reports.stress import reproduce_stability_entry
 
     bare = tmp_path / "bare"
     (bare / "figures").mkdir(parents=True)

@@ -141,11 +141,11 @@ def test_reference_error_is_the_bulk_error_of_the_centred_quadratic():
     bulk = np.flatnonzero(np.minimum(y, 1 - y) >= lat.reach)
     direct = np.array([sc.laplacian(0.5 * (y - y[a]) ** 2, 0.5 * y[a] ** 2, 0.5 * (1 - y[a]) ** 2)[a] - 1.0
                        for a in bulk])
-    assert np.sqrt(np.mean(direct**2)) == pytest.approx(got["error_ref_l2"], rel=1e-9)
-    assert np.max(np.abs(direct)) == pytest.approx(got["error_ref_linf"], rel=1e-9)
-    assert got["error_ref_l2"] < 0.5 * got["error_bulk_l2"]          # the slope term E_1 y_a is gone
+    assert np.sqrt(np.mean(direct**2)) == pytest.approx(got.error_ref_l2, rel=1e-9)
+    assert np.max(np.abs(direct)) == pytest.approx(got.error_ref_linf, rel=1e-9)
+    assert got.error_ref_l2 < 0.5 * got.error_bulk_l2          # the slope term E_1 y_a is gone
     lin = field_errors(sc, "linear")
-    assert lin["error_ref_l2"] == pytest.approx(lin["error_bulk_l2"], rel=1e-12)
+    assert lin.error_ref_l2 == pytest.approx(lin.error_bulk_l2, rel=1e-12)
 
 
 # ----------------------------------------------------------------- statistical claims
@@ -153,9 +153,9 @@ def test_reference_error_is_the_bulk_error_of_the_centred_quadratic():
                                         ("takeda", "quadratic")])
 def test_error_tends_to_the_lattice_value_linearly_in_eps(wall, field):
     # wendland-c2: w' -> 0 at the support edge, so pairs crossing it change nothing at first order
-    e0 = _errors(wall, "mvt", 0.0, 0, field, kernel="wendland-c2")["error_wall_l2"]
-    d3 = abs(_errors(wall, "mvt", 1e-3, 0, field, kernel="wendland-c2")["error_wall_l2"] - e0)
-    d4 = abs(_errors(wall, "mvt", 1e-4, 0, field, kernel="wendland-c2")["error_wall_l2"] - e0)
+    e0 = _errors(wall, "mvt", 0.0, 0, field, kernel="wendland-c2").error_wall_l2
+    d3 = abs(_errors(wall, "mvt", 1e-3, 0, field, kernel="wendland-c2").error_wall_l2 - e0)
+    d4 = abs(_errors(wall, "mvt", 1e-4, 0, field, kernel="wendland-c2").error_wall_l2 - e0)
     assert d3 < 1e-2 * e0
     assert 5 < d3 / d4 < 20                                       # O(eps)
 
@@ -163,18 +163,18 @@ def test_error_tends_to_the_lattice_value_linearly_in_eps(wall, field):
 def test_gaussian3_error_jumps_at_eps_zero_plus_by_the_edge_pairs():
     # gaussian3's derivative jumps at q = 3 (w' = -6 e^-9 there): the lattice pairs exactly at the
     # support edge (excluded) move in or out under any displacement, a jump that does not shrink with eps
-    e0 = _errors("gp-u0m", "mvt", 0.0, 0, "quadratic")["error_wall_l2"]
-    d = [abs(_errors("gp-u0m", "mvt", eps, 0, "quadratic")["error_wall_l2"] - e0) for eps in (1e-4, 1e-5)]
+    e0 = _errors("gp-u0m", "mvt", 0.0, 0, "quadratic").error_wall_l2
+    d = [abs(_errors("gp-u0m", "mvt", eps, 0, "quadratic").error_wall_l2 - e0) for eps in (1e-4, 1e-5)]
     assert d[1] > 0.5 * d[0] and d[0] < 1e-3 * e0
 
 
 def test_asm_linear_wall_error_grows_with_eps_from_rounding():
-    means = [np.mean([_errors("gp-asm", "mvt", e, s, "linear")["error_wall_linf"] for s in range(3)])
+    means = [np.mean([_errors("gp-asm", "mvt", e, s, "linear").error_wall_linf for s in range(3)])
              for e in (0.0, 0.1, 0.3, 0.5)]
     assert means[0] < 1e-13
     assert means[1] > 1e-2 and means[1] < means[2] < means[3]
     # and it is the bulk's disorder error, not a wall error: same order as the bulk rms
-    bulk = np.mean([_errors("gp-asm", "mvt", 0.3, s, "linear")["error_bulk_linf"] for s in range(3)])
+    bulk = np.mean([_errors("gp-asm", "mvt", 0.3, s, "linear").error_bulk_linf for s in range(3)])
     assert 0.3 < means[2] / bulk < 3
 
 
@@ -183,8 +183,8 @@ def test_u0m_linear_wall_singularity_survives_disorder():
     hl = {}
     for h in (0.1, 0.05):
         e = [_errors("gp-u0m", "mvt", 0.3, s, "linear", h=h) for s in range(2)]
-        hl[h] = h * np.mean([x["error_wall_l2"] for x in e])
-        assert np.mean([x["error_wall_l2"] for x in e]) > 5 * np.mean([x["error_bulk_l2"] for x in e])
+        hl[h] = h * np.mean([x.error_wall_l2 for x in e])
+        assert np.mean([x.error_wall_l2 for x in e]) > 5 * np.mean([x.error_bulk_l2 for x in e])
     assert hl[0.05] / hl[0.1] == pytest.approx(1.0, abs=0.1)        # ~1/h
     assert 0.3 < hl[0.1] < 1.2
 
@@ -201,7 +201,7 @@ def test_sparse_steady_state_equals_a_long_explicit_run(wall):
     r = sphverify.simulate("poiseuille", wall, "mvt", kernel="gaussian", h=H, t_end=30.0, dt_factor=0.25)
     rows = np.bincount(row, weights=u) / lat.nx
     assert np.max(np.abs(r.u - rows)) < 1e-9 * U0
-    assert m["ek_deviation"] == pytest.approx(r.deviation[-1], abs=1e-8)
+    assert m.ek_deviation == pytest.approx(r.deviation[-1], abs=1e-8)
 
 
 def test_sparse_steady_state_with_gaussian3_within_the_sheared_lattice_effect():
@@ -217,25 +217,25 @@ def test_sparse_steady_state_with_gaussian3_within_the_sheared_lattice_effect():
 def test_disorder_study_quick_keeps_the_paper_poiseuille_ranking():
     d = disorder_study(walls=("gp-asm", "gp-u0m"), operators=("mvt",), level="quick", seeds=range(2),
                        eps=(0.0, 0.5), relaxed=False)
-    json.dumps(d)
-    dev = {(p["wall"], p["eps"]): abs(p["ek_deviation_mean"]) for p in d["poiseuille"]}
+    json.dumps(d.as_dict())
+    dev = {(p.wall, p.eps): abs(p.ek_deviation_mean) for p in d.poiseuille}
     for eps in (0.0, 0.5):
         assert dev["gp-u0m", eps] > 5 * dev["gp-asm", eps]
-    row = next(r for r in d["rows"] if r["wall"] == "gp-asm" and r["field"] == "linear" and r["eps"] == 0.0)
-    assert row["error_wall_linf_mean"] < 1e-12 and row["n_seeds"] == 1
-    assert {"error_wall_linf_std", "error_bulk_l2_mean", "ratio_wall_bulk_l2", "neighbours_mean"} <= set(row)
+    row = next(r for r in d.rows if r.wall == "gp-asm" and r.field == "linear" and r.eps == 0.0)
+    assert row.error_wall_linf_mean < 1e-12 and row.n_seeds == 1
+    assert {"error_wall_linf_std", "error_bulk_l2_mean", "ratio_wall_bulk_l2", "neighbours_mean"} <= set(row.as_dict())
 
 
 def test_few_neighbours_counts():
     d = few_neighbours_study(walls=("gp-asm",), operators=("mvt",), fields=("linear",),
                              kernels=("gaussian3", "wendland-c2"), dx_over_h=(1.0,), eps=(0.0,), level="quick",
                              poiseuille=False)
-    nb = {r["kernel"]: r["neighbours_mean"] for r in d["rows"]}
+    nb = {r.kernel: r.neighbours_mean for r in d.rows}
     i, j = np.meshgrid(np.arange(-4, 5), np.arange(-4, 5))
     inside = {q: int(np.sum(i * i + j * j < q * q)) - 1 for q in (2, 3)}   # open support, self excluded
     assert inside == {2: 8, 3: 24}
     assert nb == {"gaussian3": inside[3], "wendland-c2": inside[2]}
-    assert d["crossover"][0]["exact"]
+    assert d.crossover[0].exact
 
 
 # ----------------------------------------------------------------- bad input
@@ -261,18 +261,18 @@ def test_bad_input_is_refused(call, match):
 @pytest.mark.slow
 def test_full_disorder_study_claims():
     d = disorder_study(level="full")
-    rows = {(r["arrangement"], r["wall"], r["operator"], r["field"], r["eps"]): r for r in d["rows"]}
+    rows = {(r.arrangement, r.wall, r.operator, r.field, r.eps): r for r in d.rows}
     for op in OPERATORS:
         for wall in ("gp-asm", "takeda"):
-            assert rows["lattice", wall, op, "linear", 0.0]["error_wall_linf_mean"] < 1e-12
+            assert rows["lattice", wall, op, "linear", 0.0].error_wall_linf_mean < 1e-12
             for eps in (0.1, 0.3, 0.5):            # disorder: at the bulk's level, not a wall effect
                 r = rows["lattice", wall, op, "linear", eps]
-                assert r["ratio_wall_bulk_l2"] < 3 and r["ratio_wall_ref_l2"] < 3
+                assert r.ratio_wall_bulk_l2 < 3 and r.ratio_wall_ref_l2 < 3
         for eps in (0.0, 0.1, 0.3, 0.5):
             u = rows["lattice", "gp-u0m", op, "linear", eps]
-            assert 0.2 < 0.05 * u["error_wall_l2_mean"] < 1.5 and u["ratio_wall_bulk_l2"] > 3
-    dev = {(p["arrangement"], p["wall"], p["operator"], p["eps"]): abs(p["ek_deviation_mean"])
-           for p in d["poiseuille"]}
+            assert 0.2 < 0.05 * u.error_wall_l2_mean < 1.5 and u.ratio_wall_bulk_l2 > 3
+    dev = {(p.arrangement, p.wall, p.operator, p.eps): abs(p.ek_deviation_mean)
+           for p in d.poiseuille}
     for (arr, wall, op, eps), v in dev.items():
         if wall == "gp-asm":
             assert dev[arr, "gp-u0m", op, eps] > 5 * v
@@ -281,6 +281,6 @@ def test_full_disorder_study_claims():
 @pytest.mark.slow
 def test_full_few_neighbours_study_runs():
     d = few_neighbours_study(level="full")
-    json.dumps(d)
-    nb = {(r["kernel"], r["dx_over_h"], r["eps"]): r["neighbours_mean"] for r in d["rows"]}
+    json.dumps(d.as_dict())
+    nb = {(r.kernel, r.dx_over_h, r.eps): r.neighbours_mean for r in d.rows}
     assert nb["gaussian3", 1.0, 0.0] == 24.0 and nb["wendland-c2", 1.0, 0.0] == 8.0

@@ -80,8 +80,8 @@ def test_mcgvt_worst_mode_is_not_a_row_mode_mvt_nearly_is():
 def test_shearing_barely_moves_the_frozen_bound_at_dx_over_h_half():
     # measured: 0.004 % for MVT, up to +1.5 % for MCGVT (min stays the unsheared value)
     vn = von_neumann("couette", "gp-asm", "mvt", "gaussian3", H, 0.5, shear_samples=6)
-    assert vn["sheared"]["all_kx_min"] == pytest.approx(vn["all_kx"], rel=1e-3)
-    assert vn["sheared"]["all_kx_max"] == pytest.approx(vn["all_kx"], rel=1e-3)
+    assert vn.sheared.all_kx_min == pytest.approx(vn.all_kx, rel=1e-3)
+    assert vn.sheared.all_kx_max == pytest.approx(vn.all_kx, rel=1e-3)
 
 
 def test_0125_is_not_safe_for_mcgvt_with_2h_support_kernels():
@@ -100,8 +100,8 @@ def test_criterion_separates_stable_from_unstable():
     est = stability_bound(Channel("gp-asm", "mvt", "gaussian3", H, 1.0, L=2.0)).dt_factor_rows
     ok = stable_run("couette", "gp-asm", "mvt", "gaussian3", H, 1.0, 0.9 * est, solver="rows")
     bad = stable_run("couette", "gp-asm", "mvt", "gaussian3", H, 1.0, 1.1 * est, solver="rows")
-    assert ok["stable"] and ok["distance"] < 1e-4
-    assert not bad["stable"] and (bad["diverged"] or bad["distance"] is None or bad["distance"] > 1.0)
+    assert ok.stable and ok.distance < 1e-4
+    assert not bad.stable and (bad.diverged or bad.distance is None or bad.distance > 1.0)
 
 
 # ---------------------------------------------------------------------------------------- measured maps
@@ -115,22 +115,22 @@ def test_row_solver_limit_is_its_von_neumann_estimate(rows_map):
     # MVT: the row bound hardly moves with the shear, the measured limit is it within DETECT.
     # MCGVT: the frozen row bound varies over the sheared configurations (measured 0.585-0.671 at
     # dx/h = 1); the measured limit lies in that range. Every limit is > 4 x 0.125.
-    for rec in rows_map["cases"].values():
-        vn = rec["von_neumann"]
-        lo, hi = rec["bracket"]
+    for rec in rows_map.cases.values():
+        vn = rec.von_neumann
+        lo, hi = rec.bracket
         assert hi is not None and lo < hi <= lo * 1.0101
-        assert vn["sheared"]["rows_min"] * (1 - DETECT) <= rec["c_max"] <= vn["rows"] * (1 + DETECT)
-        if rec["operator"] == "mvt":
-            assert rec["c_max"] == pytest.approx(vn["rows"], rel=DETECT)
-        assert rec["c_max"] > 4 * MORRIS_C
-        assert rec["over_0125"] == pytest.approx(rec["c_max"] / 0.125, rel=1e-12)
+        assert vn.sheared.rows_min * (1 - DETECT) <= rec.c_max <= vn.rows * (1 + DETECT)
+        if rec.operator == "mvt":
+            assert rec.c_max == pytest.approx(vn.rows, rel=DETECT)
+        assert rec.c_max > 4 * MORRIS_C
+        assert rec.over_0125 == pytest.approx(rec.c_max / 0.125, rel=1e-12)
 
 
 def test_row_solver_misses_the_x_modes_particle_bound(rows_map):
     # the row model cannot see modes that vary along x: for MCGVT it runs stably at 3 x the particle bound
-    for rec in rows_map["cases"].values():
-        if rec["operator"] == "mcgvt":
-            assert rec["c_max"] > 2.5 * rec["von_neumann"]["all_kx"]
+    for rec in rows_map.cases.values():
+        if rec.operator == "mcgvt":
+            assert rec.c_max > 2.5 * rec.von_neumann.all_kx
 
 
 @pytest.fixture(scope="module")
@@ -140,12 +140,12 @@ def particle_map():
 
 
 def test_particle_solver_limit_is_at_least_its_von_neumann_estimate(particle_map):
-    for rec in particle_map["cases"].values():
-        est = rec["von_neumann"]["all_kx"]
-        assert rec["estimate"] == est
-        assert est * (1 - DETECT) <= rec["c_max"] <= est * (1 + SHEAR_GAIN)
-        assert rec["c_max"] == pytest.approx(est, rel=DETECT)       # Takeda/MVT: measured +0.5 %
-        assert rec["c_max"] > 3 * MORRIS_C
+    for rec in particle_map.cases.values():
+        est = rec.von_neumann.all_kx
+        assert rec.estimate == est
+        assert est * (1 - DETECT) <= rec.c_max <= est * (1 + SHEAR_GAIN)
+        assert rec.c_max == pytest.approx(est, rel=DETECT)       # Takeda/MVT: measured +0.5 %
+        assert rec.c_max > 3 * MORRIS_C
 
 
 def test_map_is_written_incrementally_and_resumed(tmp_path):
@@ -163,8 +163,8 @@ def test_map_is_written_incrementally_and_resumed(tmp_path):
     seen = []
     full = stability_map(*args, **kw, progress=lambda k, r: seen.append(k))
     assert seen == ["couette/takeda/mvt/gaussian3/h=0.1/dxh=1/rows"]        # only the missing case
-    assert json.loads(out.read_text()) == json.loads(json.dumps(full))
-    assert full["cases"]["couette/gp-asm/mvt/gaussian3/h=0.1/dxh=1/rows"] == \
+    assert json.loads(out.read_text()) == json.loads(json.dumps(full.as_dict()))
+    assert full.cases["couette/gp-asm/mvt/gaussian3/h=0.1/dxh=1/rows"].as_dict() == \
         first["cases"]["couette/gp-asm/mvt/gaussian3/h=0.1/dxh=1/rows"]
     # other settings: nothing reused
     seen.clear()
@@ -191,26 +191,26 @@ def test_full_particle_map_dx_over_h_half(scene):
     # above it by the shear gain on Couette (its x-varying critical mode is sheared away)
     m = stability_map([scene], ["gp-asm", "gp-u0m", "ffp", "takeda"], ["mvt", "mcgvt"], ["gaussian3"], [H],
                       [0.5], solver="particles", shear_samples=8)
-    for rec in m["cases"].values():
-        est = rec["von_neumann"]["all_kx"]
-        assert est * (1 - DETECT) <= rec["c_max"] <= est * (1 + SHEAR_GAIN)
-        if rec["operator"] == "mvt":
-            assert rec["c_max"] == pytest.approx(est, rel=DETECT)
+    for rec in m.cases.values():
+        est = rec.von_neumann.all_kx
+        assert est * (1 - DETECT) <= rec.c_max <= est * (1 + SHEAR_GAIN)
+        if rec.operator == "mvt":
+            assert rec.c_max == pytest.approx(est, rel=DETECT)
 
 
 @pytest.mark.slow
 def test_measured_mcgvt_wendland_c4_limit_is_below_0125():
     m = stability_map(["poiseuille"], ["gp-asm"], ["mcgvt"], ["wendland-c4"], [H], [0.5], solver="particles",
                       shear_samples=2)
-    rec = next(iter(m["cases"].values()))
-    assert rec["c_max"] < MORRIS_C
-    assert rec["c_max"] == pytest.approx(rec["estimate"], rel=SHEAR_GAIN)
+    rec = next(iter(m.cases.values()))
+    assert rec.c_max < MORRIS_C
+    assert rec.c_max == pytest.approx(rec.estimate, rel=SHEAR_GAIN)
 
 
 @pytest.mark.slow
 def test_full_row_map_every_kernel():
     m = stability_map(["couette", "poiseuille"], ["gp-asm", "gp-u0m", "ffp", "takeda"], ["mvt", "mcgvt"],
                       KERNELS.ids(), [0.1, 0.05], [0.5], solver="rows", shear_samples=8)
-    for rec in m["cases"].values():
-        vn = rec["von_neumann"]
-        assert vn["sheared"]["rows_min"] * (1 - DETECT) <= rec["c_max"] <= vn["rows"] * (1 + DETECT)
+    for rec in m.cases.values():
+        vn = rec.von_neumann
+        assert vn.sheared.rows_min * (1 - DETECT) <= rec.c_max <= vn.rows * (1 + DETECT)
