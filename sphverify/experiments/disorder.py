@@ -1,4 +1,4 @@
-r"""Stress tests of the wall models: disordered particles and few neighbours.
+r"""Experiments on the wall models: disordered particles and few neighbours.
 
 The seed paper leaves "disordered particle configurations and limited number
 of neighbours" for future work. Both studies evaluate the discrete SPH
@@ -94,6 +94,7 @@ from ..solver.lattice import Lattice
 from ..solver.scatter import VOLUMES, ScatterChannel
 from ..walls import WALLS, is_discrete
 from ..walls._jit import GP_U0M
+from ._records import Record
 
 __all__ = ["LEVELS", "disorder_study", "few_neighbours_study", "perturbed_lattice", "perturb",
            "relaxed_arrangement", "field_errors", "poiseuille_steady", "FieldErrors", "PoiseuilleMetrics",
@@ -115,16 +116,8 @@ CROSSOVER_THRESHOLD = 2.0
 
 
 # ------------------------------------------------------------------ results
-class _Record:
-    """``as_dict()`` of a flat frozen dataclass: its fields in order (the JSON layout)."""
-
-    def as_dict(self) -> dict:
-        """The fields as a dict, in their order (JSON-serialisable)."""
-        return dataclasses.asdict(self)
-
-
 @dataclass(frozen=True)
-class FieldErrors(_Record):
+class FieldErrors(Record):
     """Errors of one manufactured field on one arrangement (:func:`field_errors`).
 
     Attributes
@@ -146,7 +139,7 @@ class FieldErrors(_Record):
 
 
 @dataclass(frozen=True)
-class PoiseuilleMetrics(_Record):
+class PoiseuilleMetrics(Record):
     """The Poiseuille steady state on one frozen arrangement (:func:`poiseuille_steady`).
 
     Attributes
@@ -166,7 +159,7 @@ class PoiseuilleMetrics(_Record):
 
 
 @dataclass(frozen=True)
-class LaplacianRow(_Record):
+class LaplacianRow(Record):
     """One row of a study: an arrangement x kernel x wall x operator x field x eps x dx/h, over seeds.
 
     ``_mean`` and ``_std`` are the mean and standard deviation (ddof = 1; 0 for one seed) over seeds.
@@ -236,7 +229,7 @@ class LaplacianRow(_Record):
 
 
 @dataclass(frozen=True)
-class PoiseuilleRow(_Record):
+class PoiseuilleRow(Record):
     """One Poiseuille row of a study: an arrangement x kernel x wall x operator x eps x dx/h, over seeds.
 
     Attributes

@@ -45,11 +45,11 @@ Poiseuille, 0.1 % for MVT at dx/h = 0.5 (3-7 % at dx/h = 1). Running 3000 instea
 """
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import json
 import math
 import time
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
@@ -63,6 +63,7 @@ from ..scenes import SCENES
 from ..scenes.simulate import simulate
 from ..solver.discrete import Channel
 from ..solver.stability import row_stability_bound, shear_shifts, stability_bound
+from ._records import Record, fields_of
 
 __all__ = ["stability_map", "stability_cases", "measure_case", "stable_run", "von_neumann", "bisect_limit",
            "case_key", "Trial", "Bisection", "ShearedBounds", "VonNeumann", "StabilityCase", "StabilityRecord",
@@ -90,8 +91,8 @@ _STAGES = (0.1, 0.25, 0.5, 1.0)
 
 # ------------------------------------------------------------------------------------------ records
 @dataclass(frozen=True)
-class Trial:
-    """One trial run of the bisection (:func:`stable_run`).
+class Trial(Record):
+    """One trial run of the bisection (:func:`stable_run`); ``as_dict()`` is its JSON record.
 
     Attributes
     ----------
@@ -123,11 +124,6 @@ class Trial:
     spread_ref: float | None = None
     stopped_at: int | None = None
 
-    def as_dict(self) -> dict:
-        """The JSON record: ``{"C", "steps", "stable", "diverged", "distance", "spread", "spread_ref",
-        "stopped_at"}``."""
-        return dataclasses.asdict(self)
-
 
 @dataclass(frozen=True)
 class Bisection:
@@ -149,8 +145,9 @@ class Bisection:
 
 
 @dataclass(frozen=True)
-class ShearedBounds:
-    """The von Neumann bounds over sheared configurations of the lattice (:func:`von_neumann`).
+class ShearedBounds(Record):
+    """The von Neumann bounds over sheared configurations of the lattice (:func:`von_neumann`);
+    ``as_dict()`` is its JSON record.
 
     Attributes
     ----------
@@ -170,10 +167,6 @@ class ShearedBounds:
     all_kx_max: float
     rows_min: float
     rows_max: float
-
-    def as_dict(self) -> dict:
-        """The JSON record of the six fields."""
-        return dataclasses.asdict(self)
 
 
 @dataclass(frozen=True)
@@ -208,22 +201,14 @@ class VonNeumann:
 
     def as_dict(self) -> dict:
         """The JSON record; ``sheared`` is ``{}`` without samples, ``kx`` and ``per_kx`` are lists."""
-        return {"all_kx": self.all_kx, "rows": self.rows, "kx_critical": self.kx_critical,
-                "row_critical": self.row_critical, "kx": list(self.kx), "per_kx": list(self.per_kx),
+        return {**fields_of(self), "kx": list(self.kx), "per_kx": list(self.per_kx),
                 "sheared": self.sheared.as_dict() if self.sheared is not None else {}}
 
     @classmethod
     def from_dict(cls, d: Mapping) -> "VonNeumann":
-        """The inverse of :meth:`as_dict`.
-
-        Parameters
-        ----------
-        d : mapping
-            A record as :meth:`as_dict` writes it.
-        """
-        return cls(all_kx=d["all_kx"], rows=d["rows"], kx_critical=d["kx_critical"], row_critical=d["row_critical"],
-                   kx=tuple(d["kx"]), per_kx=tuple(d["per_kx"]),
-                   sheared=ShearedBounds(**d["sheared"]) if d["sheared"] else None)
+        """The estimates `d` (a record as :meth:`as_dict` writes it) read back."""
+        return cls(**{**d, "kx": tuple(d["kx"]), "per_kx": tuple(d["per_kx"]),
+                      "sheared": ShearedBounds(**d["sheared"]) if d["sheared"] else None})
 
 
 @dataclass(frozen=True)
@@ -257,13 +242,13 @@ class StabilityCase:
 
 
 @dataclass(frozen=True)
-class StabilityRecord:
+class StabilityRecord(StabilityCase):
     """The measured limit of one case, next to its estimates (:func:`measure_case`).
 
     Attributes
     ----------
     scene, wall, operator, kernel, h, dx_over_h, solver
-        The case (:class:`StabilityCase`).
+        The case (:class:`StabilityCase`, whose fields come first).
     c_max : float
         The largest stable C measured.
     bracket : tuple (float, float or None)
@@ -282,13 +267,6 @@ class StabilityRecord:
         Wall time of the case.
     """
 
-    scene: str
-    wall: str
-    operator: str
-    kernel: str
-    h: float
-    dx_over_h: float
-    solver: str
     c_max: float
     bracket: tuple
     trials: tuple
@@ -301,27 +279,16 @@ class StabilityRecord:
     @property
     def case(self) -> StabilityCase:
         """The case measured."""
-        return StabilityCase(self.scene, self.wall, self.operator, self.kernel, self.h, self.dx_over_h,
-                             self.solver)
+        return StabilityCase(**{f.name: getattr(self, f.name) for f in dataclasses.fields(StabilityCase)})
 
     def as_dict(self) -> dict:
         """The JSON record of the case (the layout of ``stability/<solver>.json``)."""
-        return {"scene": self.scene, "wall": self.wall, "operator": self.operator, "kernel": self.kernel,
-                "h": self.h, "dx_over_h": self.dx_over_h, "solver": self.solver, "c_max": self.c_max,
-                "bracket": list(self.bracket), "trials": [t.as_dict() for t in self.trials],
-                "von_neumann": self.von_neumann.as_dict(), "estimate": self.estimate,
-                "measured_over_estimate": self.measured_over_estimate, "over_0125": self.over_0125,
-                "seconds": self.seconds}
+        return {**fields_of(self), "bracket": list(self.bracket), "trials": [t.as_dict() for t in self.trials],
+                "von_neumann": self.von_neumann.as_dict()}
 
     @classmethod
     def from_dict(cls, d: Mapping) -> "StabilityRecord":
-        """The inverse of :meth:`as_dict` (a finished case read back from a map file).
-
-        Parameters
-        ----------
-        d : mapping
-            A record as :meth:`as_dict` writes it.
-        """
+        """The finished case `d` (a record as :meth:`as_dict` writes it, e.g. from a map file) read back."""
         return cls(**{**d, "bracket": tuple(d["bracket"]), "trials": tuple(Trial(**t) for t in d["trials"]),
                       "von_neumann": VonNeumann.from_dict(d["von_neumann"])})
 
@@ -364,7 +331,7 @@ class MapSettings:
 
     def as_dict(self) -> dict:
         """The JSON record (``stages`` as a list)."""
-        return {**dataclasses.asdict(self), "stages": list(self.stages)}
+        return {**fields_of(self), "stages": list(self.stages)}
 
 
 @dataclass(frozen=True)
@@ -638,7 +605,7 @@ def measure_case(case: StabilityCase, settings: MapSettings) -> StabilityRecord:
                           perturbation=settings.perturbation)
 
     b = bisect_limit(trial, estimate, rel_width=settings.rel_width)
-    return StabilityRecord(**dataclasses.asdict(case), c_max=b.lo,
+    return StabilityRecord(**fields_of(case), c_max=b.lo,
                            bracket=(b.lo, b.hi if math.isfinite(b.hi) else None), trials=b.trials,
                            von_neumann=vn, estimate=estimate, measured_over_estimate=b.lo / estimate,
                            over_0125=b.lo / MORRIS_C, seconds=time.perf_counter() - clock)
