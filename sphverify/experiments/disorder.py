@@ -78,6 +78,7 @@ import dataclasses
 import math
 import time
 from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 from scipy.sparse.linalg import spsolve
@@ -320,6 +321,12 @@ class DisorderStudy:
         return {"meta": dict(self.meta), "rows": [r.as_dict() for r in self.rows],
                 "poiseuille": [p.as_dict() for p in self.poiseuille]}
 
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "DisorderStudy":
+        """The study `d` (as :meth:`as_dict` writes it, e.g. ``docs/results/disorder_full.json``) read back."""
+        return cls(meta=dict(d["meta"]), rows=tuple(LaplacianRow(**r) for r in d["rows"]),
+                   poiseuille=tuple(PoiseuilleRow(**p) for p in d["poiseuille"]))
+
 
 @dataclass(frozen=True)
 class FewNeighboursStudy(DisorderStudy):
@@ -338,6 +345,14 @@ class FewNeighboursStudy(DisorderStudy):
     def as_dict(self) -> dict:
         """``{"meta", "rows", "poiseuille", "crossover"}`` (the layout in the module docstring)."""
         return {**super().as_dict(), "crossover": [c.as_dict() for c in self.crossover]}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "FewNeighboursStudy":
+        """The study `d` (as :meth:`as_dict` writes it, e.g. ``docs/results/few_neighbours_full.json``) read
+        back."""
+        base = DisorderStudy.from_dict(d)
+        crossover = tuple(Crossover(**{**c, "ratios": tuple(tuple(p) for p in c["ratios"])}) for c in d["crossover"])
+        return cls(meta=base.meta, rows=base.rows, poiseuille=base.poiseuille, crossover=crossover)
 
 
 

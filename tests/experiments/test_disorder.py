@@ -8,6 +8,7 @@ closed-form mirror identities (Takeda = ASM on a linear no-slip field).
 """
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,8 +19,8 @@ from sphverify.errors import InputError
 from sphverify.solver.discrete import discrete_laplacian
 from sphverify.solver.lattice import Lattice
 from sphverify.solver.scatter import ScatterChannel, scatter_laplacian
-from sphverify.experiments.disorder import (disorder_study, few_neighbours_study, field_errors, perturbed_lattice,
-                                       poiseuille_steady, relaxed_arrangement)
+from sphverify.experiments.disorder import (DisorderStudy, FewNeighboursStudy, disorder_study, few_neighbours_study,
+                                            field_errors, perturbed_lattice, poiseuille_steady, relaxed_arrangement)
 
 WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda")
 OPERATORS = ("mvt", "mcgvt")
@@ -284,3 +285,14 @@ def test_full_few_neighbours_study_runs():
     json.dumps(d.as_dict())
     nb = {(r.kernel, r.dx_over_h, r.eps): r.neighbours_mean for r in d.rows}
     assert nb["gaussian3", 1.0, 0.0] == 24.0 and nb["wendland-c2", 1.0, 0.0] == 8.0
+
+
+# ----------------------------------------------------------------- records
+@pytest.mark.parametrize("name, study", [("disorder_full", DisorderStudy), ("few_neighbours_full", FewNeighboursStudy)])
+def test_committed_studies_read_back_exactly(name, study):
+    # docs/results was written before the records existed: the records keep its layout and key order
+    raw = json.loads((Path(__file__).resolve().parents[2] / "docs" / "results" / f"{name}.json").read_text())
+    d = study.from_dict(raw)
+    assert d.as_dict() == raw
+    assert [list(r.as_dict()) for r in d.rows] == [list(r) for r in raw["rows"]]
+    assert [list(p.as_dict()) for p in d.poiseuille] == [list(p) for p in raw["poiseuille"]]

@@ -11,8 +11,10 @@ Tolerances (stated once, used below):
   from row to row, so the measured limit may exceed the frozen bound (it is only sufficient):
   SHEAR_GAIN bounds that excess where it was measured (MCGVT on Couette: +13 %).
 """
+import itertools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,7 +25,8 @@ from sphverify.kernels import KERNELS
 from sphverify.scenes import SCENES
 from sphverify.solver.discrete import Channel
 from sphverify.solver.stability import row_stability_bound, shear_shifts, stability_bound
-from sphverify.experiments.stability_map import MORRIS_C, stability_map, stable_run, von_neumann
+from sphverify.experiments.stability_map import (MORRIS_C, StabilityRecord, case_key, stability_cases, stability_map,
+                                                 stable_run, von_neumann)
 
 DETECT = 0.02
 SHEAR_GAIN = 0.20
@@ -214,3 +217,22 @@ def test_full_row_map_every_kernel():
     for rec in m.cases.values():
         vn = rec.von_neumann
         assert vn.sheared.rows_min * (1 - DETECT) <= rec.c_max <= vn.rows * (1 + DETECT)
+
+
+# ---------------------------------------------------------------------------------------- records
+RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results"
+
+
+def test_cases_are_the_product_of_the_axes_in_the_order_of_nested_loops():
+    axes = (["couette", "poiseuille"], ["gp-asm", "takeda"], ["mvt", "mcgvt"], ["gaussian3"], [0.1, 0.05], [1.0])
+    nested = [case_key(*c, "rows") for c in itertools.product(*axes)]
+    assert [c.key for c in stability_cases(*axes, solver="rows")] == nested
+
+
+@pytest.mark.parametrize("name", ["stability_h005_particles", "stability_h005_rows"])
+def test_committed_maps_read_back_as_records_exactly(name):
+    # the map files written before the records existed: same layout, same key order, same values
+    data = json.loads((RESULTS / f"{name}.json").read_text())
+    for key, raw in data["cases"].items():
+        rec = StabilityRecord.from_dict(raw)
+        assert rec.key == key and rec.as_dict() == raw and list(rec.as_dict()) == list(raw)
