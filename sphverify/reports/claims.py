@@ -2,9 +2,9 @@
 
 Every threshold is a module constant, fixed here before any run; a claim's
 ``decide`` reads measured numbers from the stored case results and compares
-them with its constants, and nothing else. A claim whose cases are missing
-(solver not available, a case that failed) is reported as ``not run``, never
-as ``agrees``.
+them with its constants, and nothing else. A claim one of whose cases raised is
+reported as ``failed``, with the error; a claim whose study was left out (``--skip-solver``)
+or whose cases have no result is ``not run``; neither is ever ``agrees``.
 
 Conventions: wall at y = 0, fluid at y > 0, B = 1, kernel ``gaussian3``
 (support 3h), exact Laplacians 0 (linear field f = y) and 1 (quadratic f = y^2/2).
@@ -16,13 +16,16 @@ from typing import Callable
 
 import numpy as np
 
-from ..convergence import observed_order
+from ..kernels import KERNELS
+from ..verification.convergence import observed_order
 from .cases import KERNEL, OPERATORS_STUDIED, profile_case
 
-__all__ = ["Claim", "Outcome", "NotRun", "evaluate", "CONTINUOUS_CLAIMS", "AGREES", "DISAGREES",
-           "NOT_RUN"]
+__all__ = ["Claim", "Outcome", "NotRun", "CaseFailed", "evaluate", "CONTINUOUS_CLAIMS", "AGREES",
+           "DISAGREES", "FAILED", "NOT_RUN", "STATUSES"]
 
-AGREES, DISAGREES, NOT_RUN = "agrees", "disagrees", "not run"
+AGREES, DISAGREES, FAILED, NOT_RUN = "agrees", "disagrees", "failed", "not run"
+#: Every verdict, in the order the report counts them.
+STATUSES = (AGREES, DISAGREES, FAILED, NOT_RUN)
 
 # ----------------------------------------------------------------------------- thresholds
 #: ASM/Takeda on f = y: h * max|L| over the profile must stay below this (L scales like 1/h,
@@ -46,6 +49,14 @@ class NotRun(Exception):
     """A claim cannot be decided: a case it needs has no result."""
 
 
+class CaseFailed(NotRun):
+    """A claim cannot be decided because a case it needs raised; the message says how.
+
+    A subclass of :class:`NotRun`, so that a figure whose cases are missing for either
+    reason is left out alike; :func:`evaluate` reports it as ``failed``, not ``not run``.
+    """
+
+
 @dataclass(frozen=True)
 class Outcome:
     """The verdict on one claim.
@@ -53,9 +64,10 @@ class Outcome:
     Attributes
     ----------
     status : str
-        ``"agrees"``, ``"disagrees"`` or ``"not run"``.
+        ``"agrees"``, ``"disagrees"``, ``"failed"`` or ``"not run"`` (:data:`STATUSES`).
     measured : str
-        What was measured, with numbers (or why it was not run).
+        What was measured, with numbers (or the error of the failed case, or why it was
+        not run).
     values : dict
         The measured numbers by name (JSON-serialisable), for the report's JSON.
     """
@@ -101,9 +113,26 @@ class Claim:
 
 
 def evaluate(claim: Claim, get, plan) -> Outcome:
-    """Decide `claim`; a missing case gives ``not run`` with the reason."""
+    """Decide `claim`: a failed case gives ``failed``, a missing one ``not run``, with the reason.
+
+    Parameters
+    ----------
+    claim : Claim
+        The claim.
+    get : callable
+        ``get(case) -> dict``: the stored result of a case; raises :class:`CaseFailed` for a
+        case that raised and :class:`NotRun` for one without a result.
+    plan : Plan
+        The resolution of the report.
+
+    Returns
+    -------
+    Outcome
+    """
     try:
         return claim.decide(get, plan)
+    except CaseFailed as exc:
+        return Outcome(FAILED, f"failed ({exc})")
     except NotRun as exc:
         return Outcome(NOT_RUN, f"not run ({exc})")
 
@@ -170,8 +199,6 @@ def _wall_values(get, plan):
 
 
 def _support():
-    from ..kernels import KERNELS
-
     return float(KERNELS.resolve(KERNEL).support)
 
 

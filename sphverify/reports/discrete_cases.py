@@ -15,13 +15,14 @@ the same value; the case stores the spread along the row to show it.
 """
 from __future__ import annotations
 
-import importlib
-
 import numpy as np
 
+from ..fields import FIELDS
+from ..operators import laplacian
+from ..solver.discrete import discrete_laplacian
 from .cases import FIELDS_STUDIED, WALLS_STUDIED, Case, CaseKind, q_grid, register_kind
 
-__all__ = ["discrete_available", "gap_case", "gap_cases", "gap_settings", "GAP_H", "GAP_Q_MAX"]
+__all__ = ["gap_case", "gap_cases", "gap_settings", "GAP_H", "GAP_Q_MAX"]
 
 #: The fixed smoothing length of the gap study (B = 1).
 GAP_H = 0.1
@@ -36,26 +37,24 @@ _SETTINGS = {
 }
 
 
-def discrete_available() -> bool:
-    """True if ``sphverify.solver.discrete.discrete_laplacian`` can be imported and called."""
-    try:
-        module = importlib.import_module("sphverify.solver.discrete")
-    except Exception:  # a missing or half-written solver is "not available", not a crash
-        return False
-    return callable(getattr(module, "discrete_laplacian", None))
-
-
 def gap_settings(level: str) -> dict:
-    """dx/h values and kernels of the gap study at `level` (``"quick"`` or ``"full"``)."""
+    """dx/h values and kernels of the gap study.
+
+    Parameters
+    ----------
+    level : {"quick", "full"}
+        The report's level.
+
+    Returns
+    -------
+    dict
+        ``"dx_over_h"``: tuple of dx/h; ``"kernels"``: tuple of kernel ids.
+    """
     return _SETTINGS[level]
 
 
 def _gap(p: dict) -> dict:
     """Row means of the discrete Laplacian, the continuous one at the rows and on a fine line."""
-    from ..fields import FIELDS
-    from ..operators import laplacian
-    from ..solver.discrete import discrete_laplacian
-
     h = p["h"]
     y, values = discrete_laplacian(p["field"], p["wall"], p["operator"], p["kernel"], h,
                                    p["dx_over_h"])
@@ -75,16 +74,40 @@ register_kind(CaseKind("discrete-gap", _gap))
 
 
 def gap_case(field, wall, kernel, dx_over_h, *, h=GAP_H, operator="mvt") -> Case:
-    """A ``discrete-gap`` case (floats rounded to 15 digits, as every case)."""
+    """A ``discrete-gap`` case (floats rounded to 15 digits, as every case).
+
+    Parameters
+    ----------
+    field, wall, kernel : str
+        Ids of the manufactured field, the wall model and the kernel.
+    dx_over_h : float
+        Lattice spacing over smoothing length.
+    h : float, optional
+        Smoothing length (B = 1).
+    operator : str, optional
+        Id of the viscous operator.
+
+    Returns
+    -------
+    Case
+    """
     return Case.make("discrete-gap", field=field, wall=wall, operator=operator, kernel=kernel,
                      h=float(f"{h:.15g}"), dx_over_h=float(f"{dx_over_h:.15g}"),
                      q_max=float(GAP_Q_MAX))
 
 
 def gap_cases(plan) -> list[Case]:
-    """Every gap case of `plan`: field x wall x kernel x dx/h (empty without the lattice operator)."""
-    if not discrete_available():
-        return []
+    """Every gap case of `plan`: field x wall x kernel x dx/h.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`gap_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
     s = gap_settings(plan.level)
     return [gap_case(f, w, k, r) for f in FIELDS_STUDIED for w in WALLS_STUDIED
             for k in s["kernels"] for r in s["dx_over_h"]]

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["ReportData", "ClaimRow", "FigureEntry", "TimingRow"]
+__all__ = ["ReportData", "ClaimRow", "FigureEntry", "TimingRow", "FailureRow"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,16 @@ class TimingRow:
     source: str
 
 
+@dataclass(frozen=True)
+class FailureRow:
+    """A case that raised: its label, key, error text and traceback."""
+
+    label: str
+    key: str
+    error: str
+    traceback: str
+
+
 @dataclass
 class ReportData:
     """Everything a writer prints; writers format, they compute nothing."""
@@ -49,5 +59,6 @@ class ReportData:
     claims: list = field(default_factory=list)
     figures: list = field(default_factory=list)
     timings: list = field(default_factory=list)
+    failures: list = field(default_factory=list)
     norms: list = field(default_factory=list)
     summary: dict = field(default_factory=dict)

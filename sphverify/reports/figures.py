@@ -16,17 +16,22 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..convergence import error_norms, observed_order
-from .cases import OPERATORS_STUDIED, SLIP_UW, profile_case, slip_case
+from ..fields import FIELDS
+from ..operators import OPERATORS
+from ..verification.convergence import observed_order
+from ..verification.norms import error_norms
+from ..walls import WALLS
+from .cases import FIELDS_STUDIED, OPERATORS_STUDIED, SLIP_UW, WALLS_STUDIED, profile_case, slip_case
+from .discrete_cases import GAP_H, gap_case, gap_settings
+from .solver_cases import (COMPANION_KERNEL, COUETTE_EXACT_TOL, KERNEL, PROFILE_H, SLOPE_STEPS,
+                           couette_cases, couette_companion_cases, initial_slope, poiseuille_cases,
+                           profile_cases, solver_settings)
 
 __all__ = ["profile_figure", "norms_figure", "takeda_figure", "norm_table", "couette_energy_figure",
            "poiseuille_energy_figure", "poiseuille_takeda_figure", "poiseuille_profile_figure",
            "discrete_gap_figure", "DPI"]
 
 DPI = 110
-_OPERATOR_NAMES = {"mvt": "MVT", "mcgvt": "MCGVT"}
-_WALL_NAMES = {"gp-asm": "GP-ASM", "gp-u0m": "GP-U0M", "takeda": "Takeda"}
-_FIELD_NAMES = {"linear": "u = y", "quadratic": "u = y²/2"}
 #: One colour per wall model, the same in every figure.
 _WALL_COLORS = {"gp-asm": "C0", "gp-u0m": "C3", "takeda": "C2"}
 #: One line style and marker per rung of an h (or dx/h) ladder, coarsest first; curves that
@@ -35,6 +40,21 @@ _STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1)))
 _MARKERS = ("o", "s", "^", "v", "D")
 #: Profiles are drawn up to this y/h (the gaussian3 support is 3; beyond, all models are exact).
 _Q_SHOW = 4.0
+
+
+def _wall_name(wall: str) -> str:
+    """Display name of a wall model (its ``label``)."""
+    return WALLS.resolve(wall).label
+
+
+def _field_name(field: str) -> str:
+    """Display name of a manufactured field (its ``label``: ``u = y``, ``u = y²/2``)."""
+    return FIELDS.resolve(field).label
+
+
+def _operator_name(operator: str) -> str:
+    """Display name of a viscous operator (its ``label``)."""
+    return OPERATORS.resolve(operator).label
 
 
 def _rung(i: int) -> dict:
@@ -87,7 +107,7 @@ def _profiles(ax, get, plan, field, wall, op):
     ax.plot(q[show], np.asarray(r["exact"])[show], "k--", lw=1.2, label="exact")
     _note(ax, f"max |L − f″| = {worst:.2g}" + (" (rounding)" if worst < 1e-9 else ""))
     _label(ax, "y / h", r"SPH Laplacian $\langle u_{yy}\rangle$",
-           f"{_OPERATOR_NAMES[op]}, {_WALL_NAMES[wall]}, {_FIELD_NAMES[field]}")
+           f"{_operator_name(op)}, {_wall_name(wall)}, {_field_name(field)}")
 
 
 def profile_figure(get, plan, path, *, field: str, wall: str) -> str:
@@ -97,7 +117,7 @@ def profile_figure(get, plan, path, *, field: str, wall: str) -> str:
         _profiles(ax, get, plan, field, wall, op)
     _save(fig, path)
     return (f"Continuous SPH Laplacian of the {field} field next to the wall (y = 0), "
-            f"{_WALL_NAMES[wall]}, gaussian3 kernel, one curve per h (they coincide where the "
+            f"{_wall_name(wall)}, gaussian3 kernel, one curve per h (they coincide where the "
             "error is a function of y/h alone); dashed: exact.")
 
 
@@ -111,7 +131,7 @@ def norm_table(get, plan, operator="mvt") -> list[dict]:
         ``slope`` (norm -> fitted p in norm ~ C h^p, None where the errors are rounding).
     """
     rows = []
-    for field in ("linear", "quadratic"):
+    for field in FIELDS_STUDIED:
         for wall in ("gp-u0m", "gp-asm"):
             norms = []
             for h in plan.ladder:
@@ -140,7 +160,7 @@ def norms_figure(get, plan, path) -> str:
             if slope is None:
                 continue
             ax.loglog(row["h"], row[name], marker="o",
-                      label=f"{_WALL_NAMES[row['wall']]}, {row['field']}: slope {slope:+.2f}")
+                      label=f"{_wall_name(row['wall'])}, {row['field']}: slope {slope:+.2f}")
         _label(ax, "h", f"{title} of L − f″ over 0 ≤ y ≤ 6h", f"{title}, MVT", fontsize=7, log=True)
     _save(fig, path)
     return ("Error norms of the continuous Laplacian over the wall layer against h, MVT, "
@@ -157,7 +177,7 @@ def takeda_figure(get, plan, path) -> str:
         for h in plan.ladder:
             r = get(slip_case(wall, "mvt", h, plan.points))
             q, L = np.asarray(r["q"]), np.asarray(r["value"])
-            ax2.loglog(q, np.abs(L), style, label=f"{_WALL_NAMES[wall]}, h = {h:g}")
+            ax2.loglog(q, np.abs(L), style, label=f"{_wall_name(wall)}, h = {h:g}")
     # the 1/y reference passes through the last Takeda curve at its smallest y (shape, not size)
     anchor = abs(get(slip_case("takeda", "mvt", plan.ladder[-1], plan.points))["value"][0])
     ax2.loglog(q, anchor * q[0] / q, "k--", lw=1, label="∝ 1/y")
@@ -184,10 +204,6 @@ def couette_energy_figure(get, plan, path) -> str:
     with the fitted initial slopes the U0M claim measures. Right: |dev| of GP-ASM and Takeda
     on a log axis, gaussian3 (the paper's kernel) against the untruncated Gaussian.
     """
-    from .solver_cases import (COMPANION_KERNEL, COUETTE_EXACT_TOL, KERNEL, SLOPE_STEPS,
-                               couette_cases, couette_companion_cases, initial_slope,
-                               solver_settings)
-
     ladder = list(solver_settings(plan.level)["ladder"])
     fig = _new(3, width=4.6, height=4.0)
     ax1, ax2, ax3 = fig.subplots(1, 3)
@@ -210,7 +226,7 @@ def couette_energy_figure(get, plan, path) -> str:
     for ax, markers in ((ax1, False), (ax2, True)):
         _exact_zero(ax)
         for wall in walls:
-            ax.plot([], [], color=_WALL_COLORS[wall], lw=2.0, label=_WALL_NAMES[wall])
+            ax.plot([], [], color=_WALL_COLORS[wall], lw=2.0, label=_wall_name(wall))
         for i, h in enumerate(ladder):
             ax.plot([], [], color="0.3", **{**_rung(i), "marker": _rung(i)["marker"] if markers
                                            else None}, label=f"h = {h:g}")
@@ -234,7 +250,7 @@ def couette_energy_figure(get, plan, path) -> str:
     for kernel, ls in ((KERNEL, "-"), (COMPANION_KERNEL, "--")):
         ax3.plot([], [], color="0.3", ls=ls, lw=1.5, label=kernel)
     for wall, lw in (("gp-asm", 2.0), ("takeda", 1.0)):
-        ax3.plot([], [], color="0.3", lw=lw, label=f"{_WALL_NAMES[wall]} (width)")
+        ax3.plot([], [], color="0.3", lw=lw, label=f"{_wall_name(wall)} (width)")
     ax3.axhline(COUETTE_EXACT_TOL, color="k", ls=":", lw=1.0,
                 label=f"claim threshold {COUETTE_EXACT_TOL:g}")
     _log_limits(ax3, shown + [np.array([COUETTE_EXACT_TOL])])
@@ -251,8 +267,6 @@ def couette_energy_figure(get, plan, path) -> str:
 
 def poiseuille_energy_figure(get, plan, path) -> str:
     """Poiseuille E_k/E_k(0) − 1 against t, GP-ASM, GP-U0M (Figs. 9-10) and Takeda, one curve per h."""
-    from .solver_cases import poiseuille_cases, solver_settings
-
     ladder = list(solver_settings(plan.level)["ladder"])
     walls = ("gp-asm", "gp-u0m", "takeda")
     fig = _new(len(walls), width=4.6)
@@ -264,7 +278,7 @@ def poiseuille_energy_figure(get, plan, path) -> str:
                                label=f"h = {c.p['h']:g}")
     for wall, ax in axes.items():
         _exact_zero(ax)
-        _label(ax, "t", r"$E_k/E_k(0) - 1$", f"Poiseuille, MVT, {_WALL_NAMES[wall]}")
+        _label(ax, "t", r"$E_k/E_k(0) - 1$", f"Poiseuille, MVT, {_wall_name(wall)}")
     _save(fig, path)
     return ("Poiseuille flow from the exact steady state (MVT, gaussian3, dx/h = 0.5): "
             "kinetic-energy deviation, one curve per h (exact: 0, dashed); note the U0M scale. "
@@ -273,8 +287,6 @@ def poiseuille_energy_figure(get, plan, path) -> str:
 
 def poiseuille_takeda_figure(get, plan, path) -> str:
     """|E_k/E_k(0) − 1| of Takeda next to GP-ASM and GP-U0M on Poiseuille, one panel per h."""
-    from .solver_cases import poiseuille_cases, solver_settings
-
     ladder = list(solver_settings(plan.level)["ladder"])
     fig = _new(len(ladder), width=4.2)
     axes = fig.subplots(1, len(ladder), squeeze=False)[0]
@@ -291,7 +303,7 @@ def poiseuille_takeda_figure(get, plan, path) -> str:
             ax.semilogy(t, np.where(dev > 0, dev, np.nan),
                         color="darkgreen" if wall == "takeda" else _WALL_COLORS[wall],
                         ls="--" if wall == "takeda" else "-", lw=3.0 if wall == "gp-asm" else 1.3,
-                        label=_WALL_NAMES[wall])
+                        label=_wall_name(wall))
             shown.append(dev)
             finals.setdefault(wall, []).append(float(dev[-1]) if dev.size else float("nan"))
         _log_limits(ax, shown)
@@ -306,17 +318,15 @@ def poiseuille_takeda_figure(get, plan, path) -> str:
 
 def poiseuille_profile_figure(get, plan, path) -> str:
     """Final Poiseuille velocity against the exact profile at h = 0.02, dx/h = 0.5 (Fig. 11), and its error."""
-    from .solver_cases import PROFILE_H, profile_cases
-
     fig = _new(2, width=4.8)
     ax1, ax2 = fig.subplots(1, 2)
     for c in profile_cases(plan):
         r = get(c)
         wall = c.p["wall"]
         y, u, ue = np.asarray(r["y"]), np.asarray(r["u"]), np.asarray(r["u_exact"])
-        ax1.plot(y, u, marker=".", ms=3, lw=0.8, color=_WALL_COLORS[wall], label=_WALL_NAMES[wall])
+        ax1.plot(y, u, marker=".", ms=3, lw=0.8, color=_WALL_COLORS[wall], label=_wall_name(wall))
         ax2.plot(y, (u - ue) / np.max(np.abs(ue)), marker=".", ms=3, lw=0.8,
-                 color=_WALL_COLORS[wall], label=_WALL_NAMES[wall])
+                 color=_WALL_COLORS[wall], label=_wall_name(wall))
     ax1.plot(y, ue, "k--", lw=1.2, label="exact")
     _exact_zero(ax2)
     _label(ax1, "y / B", "u", f"Poiseuille, MVT, h/B = {PROFILE_H:g}, dx/h = 0.5")
@@ -336,9 +346,6 @@ def discrete_gap_figure(get, plan, path, *, field: str) -> str:
     dx/h; line: the continuous ``sphverify.laplacian``; dashed: exact f''), and the gap
     |discrete − continuous| on a log axis for both kernels. Columns: wall models.
     """
-    from .cases import WALLS_STUDIED
-    from .discrete_cases import GAP_H, gap_case, gap_settings
-
     s = gap_settings(plan.level)
     ratios, kernels = s["dx_over_h"], s["kernels"]
     fig = _new(len(WALLS_STUDIED), width=4.4, height=3.2 * (len(kernels) + 1) / 1.0)
@@ -366,9 +373,9 @@ def discrete_gap_figure(get, plan, path, *, field: str) -> str:
             ax.plot(q, np.asarray(r["exact"]), color="0.5", ls="--", lw=1.0, label="exact f″")
             _note(ax, f"max |discrete − f″| = {off:.2g}" + (" (rounding)" if off < 1e-9 else ""))
             _label(ax, "y / h", r"$\langle u_{yy}\rangle$",
-                   f"{_WALL_NAMES[wall]}, {kernel}, {_FIELD_NAMES[field]}", legend=False)
+                   f"{_wall_name(wall)}, {kernel}, {_field_name(field)}", legend=False)
         _log_limits(gap_ax, shown)
-        _label(gap_ax, "y / h", "|discrete − continuous|", f"{_WALL_NAMES[wall]}: gap (both kernels)",
+        _label(gap_ax, "y / h", "|discrete − continuous|", f"{_wall_name(wall)}: gap (both kernels)",
                log=True, legend=False)
     for ax in grid.flat:  # short titles: the 1e-15 multiplier of the rounding panels sits there
         ax.title.set_fontsize(9)
@@ -379,10 +386,10 @@ def discrete_gap_figure(get, plan, path, *, field: str) -> str:
     fig.legend(*grid[-1][0].get_legend_handles_labels(), loc="outside right lower", fontsize=7,
                title="gap", title_fontsize=7)
     _save(fig, path)
-    text = "; ".join(f"{_WALL_NAMES[w]}: " + ", ".join(
+    text = "; ".join(f"{_wall_name(w)}: " + ", ".join(
         f"{k} " + " → ".join(f"{e:.1e}" for e in worst[w, k]) for k in kernels)
         for w in WALLS_STUDIED)
-    return (f"Discrete SPH Laplacian (MVT) of {_FIELD_NAMES[field]} on the unsheared channel "
+    return (f"Discrete SPH Laplacian (MVT) of {_field_name(field)} on the unsheared channel "
             f"lattice (row means, wall at y = 0) against the continuous integral, h = {GAP_H:g}, "
             f"dx/h = {', '.join(f'{r:g}' for r in ratios)}. Largest gap over y ≤ 4h, coarsest to "
             f"finest dx/h: {text}. A kink of the continued field at the wall keeps the gap "

@@ -14,7 +14,8 @@ __all__ = ["render_html"]
 _CSS = """body{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}
 table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em .6em;
 vertical-align:top;text-align:left}th{background:#eee}img{max-width:100%}
-.agrees{background:#d8f5d8}.disagrees{background:#f8d0d0}.not-run{background:#eee}"""
+.agrees{background:#d8f5d8}.disagrees{background:#f8d0d0}.failed{background:#f5c08a}
+.not-run{background:#eee}pre{background:#f6f6f6;padding:.5em;overflow-x:auto}"""
 
 
 def _table(headers, rows, classes=None) -> str:
@@ -32,7 +33,7 @@ def render_html(doc, base_dir) -> str:
              f"<style>{_CSS}</style></head><body><h1>{escape(doc.title)}</h1>"]
     s = doc.summary
     parts.append(f"<p>Claims: {s.get('agrees', 0)} agree, {s.get('disagrees', 0)} disagree, "
-                 f"{s.get('not run', 0)} not run. Cases: {s.get('computed', 0)} computed, "
+                 f"{s.get('claims failed', 0)} failed, {s.get('not run', 0)} not run. Cases: {s.get('computed', 0)} computed, "
                  f"{s.get('cached', 0)} from the cache, {s.get('failed', 0)} failed; "
                  f"{s.get('seconds', 0.0):.1f} s.</p>")
     parts.append("<h2>Claims</h2>")
@@ -40,6 +41,12 @@ def render_html(doc, base_dir) -> str:
                         [(c.statement, c.paper, c.quantity, c.measured, c.status)
                          for c in doc.claims],
                         [c.status.replace(" ", "-") for c in doc.claims]))
+    if doc.failures:
+        parts.append("<h2>Failed cases</h2><p>These cases raised; the claims that need them are "
+                     "reported as failed. A rerun retries them.</p>")
+        for f in doc.failures:
+            parts.append(f"<h3><code>{escape(f.key)}</code>: {escape(f.error)}</h3>"
+                         f"<p>{escape(f.label)}</p><pre>{escape(f.traceback)}</pre>")
     parts.append("<h2>Figures</h2>")
     for f in doc.figures:
         data = base64.b64encode((Path(base_dir) / f.file).read_bytes()).decode("ascii")

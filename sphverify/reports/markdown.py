@@ -24,7 +24,7 @@ def render_markdown(doc) -> str:
     out = [f"# {doc.title}", ""]
     s = doc.summary
     out += [f"Claims: {s.get('agrees', 0)} agree, {s.get('disagrees', 0)} disagree, "
-            f"{s.get('not run', 0)} not run. Cases: {s.get('computed', 0)} computed, "
+            f"{s.get('claims failed', 0)} failed, {s.get('not run', 0)} not run. Cases: {s.get('computed', 0)} computed, "
             f"{s.get('cached', 0)} from the cache, {s.get('failed', 0)} failed; "
             f"{s.get('seconds', 0.0):.1f} s.", ""]
     out += ["## Claims", "",
@@ -33,6 +33,13 @@ def render_markdown(doc) -> str:
     out += _table(["claim", "paper", "decided by", "measured", "verdict"],
                   [(c.statement, c.paper, c.quantity, c.measured, f"**{c.status}**")
                    for c in doc.claims])
+    if doc.failures:
+        out += ["", "## Failed cases", "",
+                "These cases raised; the claims that need them are reported as failed. A rerun "
+                "retries them.", ""]
+        for f in doc.failures:
+            out += [f"### `{f.key}`: {f.error}", "", f.label, "", "```text", f.traceback.rstrip(),
+                    "```", ""]
     out += ["", "## Figures", ""]
     for f in doc.figures:
         out += [f"### {f.title}", "", f"![{f.title}]({f.file})", "", f.caption, ""]

@@ -1,9 +1,11 @@
 """``sphverify reproduce``: the paper's study redone as a report with a verdict per claim.
 
-Orchestration only: build the cases of a :class:`~sphverify.reports.cases.Plan`,
-run the missing ones (:mod:`.runner`, cached per case by :mod:`.store`), decide
-the claims (:mod:`.claims`, :mod:`.solver_cases`), draw the figures
-(:mod:`.figures`) and write ``report.md``, ``report.html`` and ``results.json``.
+Orchestration only, in five steps: check the inputs (:func:`_check`), plan the
+studies and their cases (:func:`_select`), run the missing cases (:mod:`.runner`,
+cached per case by :mod:`.store`), assemble the verdicts (:mod:`.claims`,
+:mod:`.solver_cases`), the figures (:mod:`.figures`) and the report's content
+(:func:`_assemble`), and write ``report.md``, ``report.html``, ``claims.json`` and
+``results.json`` (:func:`_write`).
 """
 from __future__ import annotations
 
@@ -16,15 +18,18 @@ from pathlib import Path
 
 import sphverify
 
+from .._io import atomic_write_text, check_writable
+from .._validate import choice, flag
 from ..errors import InputError
 from . import figures as _fig
 from .cases import LEVELS, Plan
-from .claims import AGREES, DISAGREES, NOT_RUN, NotRun, Outcome, evaluate
-from .document import ClaimRow, FigureEntry, ReportData, TimingRow
+from .claims import FAILED, NOT_RUN, STATUSES, NotRun, Outcome, evaluate
+from .discrete_cases import GAP_H, gap_settings
+from .document import ClaimRow, FailureRow, FigureEntry, ReportData, TimingRow
 from .html import render_html
 from .markdown import render_markdown
-from .runner import RunSummary, run_cases
-from .._io import atomic_write_text, check_writable
+from .runner import RunSummary, check_jobs, run_cases
+from .solver_cases import DX_OVER_H, solver_settings
 from .store import ResultStore
 from .studies import STUDIES
 
@@ -48,7 +53,9 @@ class Reproduction:
     run : RunSummary
         Computed, cached and failed cases.
     figures : list of Path
+        The figures drawn.
     report_md, report_html, index : Path
+        ``report.md``, ``report.html`` and the results index ``results.json``.
     """
 
     out: Path
@@ -61,9 +68,8 @@ class Reproduction:
 
 
 def _plan(level, ladder) -> Plan:
-    if level not in LEVELS:
-        raise InputError(f"unknown level {level!r} for `--level`; valid: {', '.join(LEVELS)}")
-    base = LEVELS[level]
+    """The :class:`Plan` of `level`, with its h ladder replaced by `ladder` if given."""
+    base = LEVELS[choice("--level", level, LEVELS)]
     if ladder is None:
         return base
     try:
@@ -73,6 +79,36 @@ def _plan(level, ladder) -> Plan:
     if len(hs) < 2 or not all(math.isfinite(h) and h > 0 for h in hs):
         raise InputError(f"`ladder` needs at least two distinct finite h > 0, got {ladder!r}")
     return Plan(level, hs, base.points)
+
+
+def _check(out, level, ladder, jobs, solver):
+    """Every input check, before any computation: ``(plan, out)`` with `out` writable."""
+    plan = _plan(level, ladder)
+    check_jobs(jobs)
+    flag("solver", solver)
+    return plan, check_writable(out)
+
+
+def _select(plan, solver: bool):
+    """Which studies run, why the others do not, and the cases of those that run.
+
+    Returns
+    -------
+    running : list of Study
+    skipped : dict
+        Study id -> reason (an extra not installed, or ``"solver skipped"``).
+    cases : list of Case
+        The cases of the running studies, each once, in order.
+    """
+    skipped = {}
+    for study in STUDIES:
+        if not study.available():
+            skipped[study.id] = study.unavailable
+        elif study.solver_layer and not solver:
+            skipped[study.id] = "solver skipped"
+    running = [s for s in STUDIES if s.id not in skipped]
+    cases = list(dict.fromkeys(c for s in running for c in s.cases(plan)))
+    return running, skipped, cases
 
 
 def _versions() -> dict:
@@ -100,8 +136,89 @@ def _records_from_store(cases, store) -> RunSummary:
     return summary
 
 
+def _decide(plan, skipped, get) -> dict:
+    """Claim id -> Outcome for every claim of every study (a skipped study's: ``not run``)."""
+    return {claim.id: (Outcome(NOT_RUN, f"not run ({skipped[study.id]})") if study.id in skipped
+                       else evaluate(claim, get, plan))
+            for study in STUDIES for claim in study.claims}
+
+
+def _draw(plan, running, skipped, get, out) -> list:
+    """Draw the figures of the running studies into ``out/figures``; their FigureEntry list."""
+    fig_dir = out / "figures"
+    fig_dir.mkdir(exist_ok=True)
+    entries = []
+    for study in running:
+        for spec in study.figures:
+            try:
+                caption = spec.draw(get, plan, fig_dir / spec.file)
+            except NotRun:  # its cases failed or are missing: the claims table already says why
+                continue
+            entries.append(FigureEntry(f"figures/{spec.file}", spec.title, caption))
+    if "solver" not in skipped:               # the Stability section: eigenvalue bounds, no runs
+        from .stress_cli import reproduce_stability_entry
+
+        entries.append(FigureEntry(*reproduce_stability_entry(out, fig_dir)))
+    return entries
+
+
+def _settings(plan, skipped, *, jobs, scheduler, force, redraw) -> dict:
+    """The settings table of the report."""
+    settings = {"level": plan.level, "h ladder (continuous)": ", ".join(f"{h:g}" for h in plan.ladder),
+                "points per profile (0 ≤ y/h ≤ 6)": plan.points,
+                "kernel": "gaussian3 (also gaussian: companion Couette runs, discrete gap)",
+                **{f"study {s.id}": skipped.get(s.id, "run") for s in STUDIES},
+                "jobs": jobs, "scheduler": str(scheduler) if scheduler is not None else "none",
+                "force": force, "redraw": redraw}
+    if "solver" not in skipped:
+        settings["solver (MVT, dx/h, ladder, end times)"] = (
+            f"dx/h = {DX_OVER_H:g}; {solver_settings(plan.level)}")
+    if "discrete" not in skipped:
+        settings["discrete gap (MVT, h, dx/h, kernels)"] = (
+            f"h = {GAP_H:g}; {gap_settings(plan.level)}")
+    return settings
+
+
+def _assemble(plan, cases, run, outcomes, entries, settings, seconds) -> ReportData:
+    """The content of the report: claims, figures, timings, failures, norms and counts."""
+    # claim verdicts by status; "failed" counts cases, so the failed claims are "claims failed"
+    counts = {("claims failed" if s == FAILED else s): sum(o.status == s for o in outcomes.values())
+              for s in STATUSES}
+    source = {**{k: "cached" for k in run.cached}, **{k: "computed" for k in run.computed},
+              **{k: "failed" for k in run.failed}}
+    return ReportData(
+        title=f"sphverify reproduce ({plan.level}): Souto-Iglesias et al., no-slip wall models",
+        settings=settings, versions=_versions(),
+        claims=[ClaimRow(c.id, c.statement, c.quantity(), outcomes[c.id].measured,
+                         outcomes[c.id].status, c.level, c.figure, c.paper)
+                for s in STUDIES for c in s.claims],
+        figures=entries,
+        timings=[TimingRow(c.label(), c.key, run.records.get(c.key, {}).get("seconds"),
+                           source.get(c.key, "missing")) for c in cases],
+        failures=[FailureRow(c.label(), c.key, run.failed[c.key], run.tracebacks.get(c.key, ""))
+                  for c in cases if c.key in run.failed],
+        norms=_norms_or_empty(run.result, plan),
+        summary={**counts, "computed": len(run.computed), "cached": len(run.cached),
+                 "failed": len(run.failed), "seconds": seconds})
+
+
+def _write(out, store, cases, run, doc, outcomes):
+    """Write report.md, report.html, claims.json and the results index; their paths."""
+    report_md = out / "report.md"
+    atomic_write_text(report_md, render_markdown(doc))
+    report_html = out / "report.html"
+    atomic_write_text(report_html, render_html(doc, out))
+    index = store.write_index(cases, run.records, doc.settings)
+    claims_json = {"claims": [{"id": r.id, "statement": r.statement, "quantity": r.quantity,
+                               "measured": r.measured, "status": r.status,
+                               "values": outcomes[r.id].values} for r in doc.claims],
+                   "norms": doc.norms, "summary": doc.summary, "versions": doc.versions}
+    atomic_write_text(out / "claims.json", json.dumps(claims_json, indent=1, default=float))
+    return report_md, report_html, index
+
+
 def reproduce(out=DEFAULT_OUT, *, level="quick", ladder=None, jobs=1, force=False, scheduler=None,
-              redraw=False, solver=None, progress=None) -> Reproduction:
+              redraw=False, solver=True, progress=None) -> Reproduction:
     """Recompute the paper's study and write the report into `out`.
 
     Parameters
@@ -120,15 +237,18 @@ def reproduce(out=DEFAULT_OUT, *, level="quick", ladder=None, jobs=1, force=Fals
         Run the cases on this dask.distributed scheduler.
     redraw : bool
         Compute nothing: redraw figures and report from the stored results.
-    solver : bool, optional
-        Run the solver layer (channel runs and the discrete-lattice gap); default: if
-        it is available.
+    solver : bool
+        Run the solver layer (channel runs and the discrete-lattice gap); False reports
+        its claims as ``not run (solver skipped)``.
     progress : bool, optional
         Progress bars; default: only when stdout is a terminal.
 
     Returns
     -------
     Reproduction
+        A case that raised is in ``run.failed`` (error text) and ``run.tracebacks``, listed
+        in the report's "Failed cases" section, and the claims that need it are ``failed``;
+        the report is written all the same (``sphverify reproduce`` then exits 1).
 
     Raises
     ------
@@ -140,102 +260,25 @@ def reproduce(out=DEFAULT_OUT, *, level="quick", ladder=None, jobs=1, force=Fals
         Passed on; every case finished before it is on disk.
     """
     t0 = time.perf_counter()
-    plan = _plan(level, ladder)
-    if not isinstance(jobs, int) or jobs < 1:
-        raise InputError(f"`--jobs` must be an integer >= 1, got {jobs!r}")
-    out = check_writable(out)
+    plan, out = _check(out, level, ladder, jobs, solver)
     store = ResultStore(out)
-
-    # which studies run: available ones, unless switched off (solver=False)
-    skipped = {}
-    for study in STUDIES:
-        if not study.available():
-            skipped[study.id] = study.unavailable
-        elif study.solver_layer and solver is False:
-            skipped[study.id] = "solver skipped"
-    running = [s for s in STUDIES if s.id not in skipped]
-    all_cases = list(dict.fromkeys(c for s in running for c in s.cases(plan)))
+    running, skipped, cases = _select(plan, solver)
     if redraw:
-        run = _records_from_store(all_cases, store)
+        run = _records_from_store(cases, store)
     else:
-        run = run_cases(all_cases, store, jobs=jobs, scheduler=scheduler, force=force,
+        run = run_cases(cases, store, jobs=jobs, scheduler=scheduler, force=force,
                         progress=progress, desc=f"sphverify reproduce ({level})")
-
-    def get(case):
-        record = run.records.get(case.key)
-        if record is None:
-            reason = run.failed.get(case.key)
-            raise NotRun(f"case failed: {reason}" if reason else f"no result for {case.label()}")
-        return record["result"]
-
-    outcomes = {}
-    for study in STUDIES:
-        for claim in study.claims:
-            outcomes[claim.id] = (Outcome(NOT_RUN, f"not run ({skipped[study.id]})")
-                                  if study.id in skipped else evaluate(claim, get, plan))
-
-    fig_dir = out / "figures"
-    fig_dir.mkdir(exist_ok=True)
-    entries = []
-    for study in running:
-        for spec in study.figures:
-            try:
-                caption = spec.draw(get, plan, fig_dir / spec.file)
-            except NotRun:  # its cases are missing: the claims table already says why
-                continue
-            entries.append(FigureEntry(f"figures/{spec.file}", spec.title, caption))
-    if "solver" not in skipped:               # the Stability section: eigenvalue bounds, no runs
-        from .stress_cli import reproduce_stability_entry
-
-        entries.append(FigureEntry(*reproduce_stability_entry(out, fig_dir)))
-
-    settings = {"level": plan.level, "h ladder (continuous)": ", ".join(f"{h:g}" for h in plan.ladder),
-                "points per profile (0 ≤ y/h ≤ 6)": plan.points,
-                "kernel": "gaussian3 (also gaussian: companion Couette runs, discrete gap)",
-                **{f"study {s.id}": skipped.get(s.id, "run") for s in STUDIES},
-                "jobs": jobs, "scheduler": str(scheduler) if scheduler is not None else "none",
-                "force": force, "redraw": redraw}
-    if "solver" not in skipped:
-        from .solver_cases import DX_OVER_H, solver_settings
-
-        settings["solver (MVT, dx/h, ladder, end times)"] = (
-            f"dx/h = {DX_OVER_H:g}; {solver_settings(plan.level)}")
-    if "discrete" not in skipped:
-        from .discrete_cases import GAP_H, gap_settings
-
-        settings["discrete gap (MVT, h, dx/h, kernels)"] = (
-            f"h = {GAP_H:g}; {gap_settings(plan.level)}")
-    counts = {s: sum(o.status == s for o in outcomes.values()) for s in (AGREES, DISAGREES, NOT_RUN)}
-    source = {**{k: "cached" for k in run.cached}, **{k: "computed" for k in run.computed},
-              **{k: "failed" for k in run.failed}}
-    doc = ReportData(
-        title=f"sphverify reproduce ({plan.level}): Souto-Iglesias et al., no-slip wall models",
-        settings=settings, versions=_versions(),
-        claims=[ClaimRow(c.id, c.statement, c.quantity(), outcomes[c.id].measured,
-                         outcomes[c.id].status, c.level, c.figure, c.paper)
-                for s in STUDIES for c in s.claims],
-        figures=entries,
-        timings=[TimingRow(c.label(), c.key, run.records.get(c.key, {}).get("seconds"),
-                           source.get(c.key, "missing")) for c in all_cases],
-        norms=_norms_or_empty(get, plan),
-        summary={**counts, "computed": len(run.computed), "cached": len(run.cached),
-                 "failed": len(run.failed), "seconds": time.perf_counter() - t0})
-
-    report_md = out / "report.md"
-    atomic_write_text(report_md, render_markdown(doc))
-    report_html = out / "report.html"
-    atomic_write_text(report_html, render_html(doc, out))
-    index = store.write_index(all_cases, run.records, settings)
-    claims_json = {"claims": [{"id": r.id, "statement": r.statement, "quantity": r.quantity,
-                               "measured": r.measured, "status": r.status,
-                               "values": outcomes[r.id].values} for r in doc.claims],
-                   "norms": doc.norms, "summary": doc.summary, "versions": doc.versions}
-    atomic_write_text(out / "claims.json", json.dumps(claims_json, indent=1, default=float))
+    outcomes = _decide(plan, skipped, run.result)
+    entries = _draw(plan, running, skipped, run.result, out)
+    settings = _settings(plan, skipped, jobs=jobs, scheduler=scheduler, force=force, redraw=redraw)
+    doc = _assemble(plan, cases, run, outcomes, entries, settings, time.perf_counter() - t0)
+    report_md, report_html, index = _write(out, store, cases, run, doc, outcomes)
     return Reproduction(out, outcomes, run, [out / e.file for e in entries], report_md,
                         report_html, index)
 
 
 def _norms_or_empty(get, plan):
+    """The error-norm table, or an empty one when its cases failed or are missing."""
     try:
         return _fig.norm_table(get, plan)
     except NotRun:

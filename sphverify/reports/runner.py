@@ -4,19 +4,27 @@ All three paths share one rule: the main process writes each result to the
 :class:`~sphverify.reports.store.ResultStore` as soon as that case finishes, so an
 interrupted run keeps everything finished so far, and a rerun computes only the
 cases missing from the store (all of them with ``force=True``).
+
+A case that raises does not stop the others: its error text and traceback are
+recorded in :attr:`RunSummary.failed` and :attr:`RunSummary.tracebacks`, it is not
+stored (a rerun retries it), and every claim that needs it is reported as
+``failed`` with that text (:meth:`RunSummary.result` raises
+:class:`~sphverify.reports.claims.CaseFailed`), never as ``not run``.
 """
 from __future__ import annotations
 
 import multiprocessing
 import sys
+import traceback
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 from ..errors import InputError
 from . import cases as _cases
+from .claims import CaseFailed, NotRun
 from .store import ResultStore
 
-__all__ = ["RunSummary", "run_cases"]
+__all__ = ["RunSummary", "run_cases", "check_jobs"]
 
 
 @dataclass
@@ -32,13 +40,81 @@ class RunSummary:
     cached : list of str
         Keys taken from the store.
     failed : dict
-        Key -> error message of cases that raised (they are not stored, so a rerun retries them).
+        Key -> error message (``"<ExceptionType>: <text>"``) of cases that raised (they are
+        not stored, so a rerun retries them).
+    tracebacks : dict
+        Key -> the formatted traceback of each failed case.
     """
 
     records: dict = field(default_factory=dict)
     computed: list = field(default_factory=list)
     cached: list = field(default_factory=list)
     failed: dict = field(default_factory=dict)
+    tracebacks: dict = field(default_factory=dict)
+
+    def result(self, case):
+        """The stored result of `case` (the ``get`` of the claims and figures).
+
+        Parameters
+        ----------
+        case : Case
+            A case of the run.
+
+        Returns
+        -------
+        dict
+            The case's JSON result.
+
+        Raises
+        ------
+        CaseFailed
+            If the case raised; the message carries its error text.
+        NotRun
+            If the run has no result for it (it was not part of the run).
+        """
+        record = self.records.get(case.key)
+        if record is not None:
+            return record["result"]
+        if case.key in self.failed:
+            raise CaseFailed(f"case failed: {self.failed[case.key]}")
+        raise NotRun(f"no result for {case.label()}")
+
+    def record_failure(self, case, exc: BaseException) -> None:
+        """Record that `case` raised `exc`: its error text and its traceback.
+
+        Parameters
+        ----------
+        case : Case
+            The case that failed.
+        exc : BaseException
+            What it raised (in a worker: the exception passed back, with the worker's
+            traceback attached by ``concurrent.futures`` or dask).
+        """
+        self.failed[case.key] = f"{type(exc).__name__}: {exc}"
+        self.tracebacks[case.key] = "".join(traceback.format_exception(type(exc), exc,
+                                                                       exc.__traceback__))
+
+
+def check_jobs(jobs) -> int:
+    """`jobs` if it is an integer >= 1.
+
+    Parameters
+    ----------
+    jobs : int
+        Number of worker processes.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        Naming ``--jobs`` for anything else.
+    """
+    if not isinstance(jobs, int) or jobs < 1:
+        raise InputError(f"`--jobs` must be an integer >= 1, got {jobs!r}")
+    return jobs
 
 
 def _progress(total: int, desc: str, enabled):
@@ -80,8 +156,7 @@ def run_cases(cases, store: ResultStore, *, jobs: int = 1, scheduler=None, force
     KeyboardInterrupt
         Passed on after the finished cases are saved and pending work is cancelled.
     """
-    if not isinstance(jobs, int) or jobs < 1:
-        raise InputError(f"`--jobs` must be an integer >= 1, got {jobs!r}")
+    check_jobs(jobs)
     summary = RunSummary()
     pending = []
     for case in dict.fromkeys(cases):  # a case listed twice is computed once
@@ -103,29 +178,27 @@ def run_cases(cases, store: ResultStore, *, jobs: int = 1, scheduler=None, force
         if scheduler is not None:
             _run_dask(pending, scheduler, finish, summary, bar)
         elif jobs == 1:
-            for case in pending:
-                try:
-                    outcome = _cases.compute_case(case)
-                except Exception as exc:  # one broken case must not lose the others
-                    summary.failed[case.key] = f"{type(exc).__name__}: {exc}"
-                else:
-                    finish(case, outcome)
-                bar.update()
+            _collect(((case, lambda c=case: _cases.compute_case(c)) for case in pending),
+                     finish, summary, bar)
         else:
             _run_pool(pending, jobs, finish, summary, bar)
     return summary
 
 
-def _collect(done, futures, finish, summary, bar):
-    """Save each case of `futures` (future -> case) as `done` yields it; record failures."""
-    for future in done:
-        case = futures[future]
+def _collect(done, finish, summary, bar):
+    """Save each case as `done` yields ``(case, outcome())`` pairs; record the failures.
+
+    The one place that catches a case's exception: a failing case must not cost the
+    others, so it is recorded (error text and traceback, :meth:`RunSummary.record_failure`),
+    reported as failed and makes ``sphverify reproduce`` exit 1; it is never dropped.
+    """
+    for case, outcome in done:
         try:
-            outcome = future.result()
-        except Exception as exc:  # one broken case must not lose the others
-            summary.failed[case.key] = f"{type(exc).__name__}: {exc}"
+            value = outcome()
+        except Exception as exc:  # recorded with its traceback and reported as a failure
+            summary.record_failure(case, exc)
         else:
-            finish(case, outcome)
+            finish(case, value)
         bar.update()
 
 
@@ -134,7 +207,7 @@ def _run_pool(pending, jobs, finish, summary, bar):
     pool = ProcessPoolExecutor(max_workers=min(jobs, len(pending)), mp_context=context)
     try:
         futures = {pool.submit(_cases.compute_case, c): c for c in pending}
-        _collect(as_completed(futures), futures, finish, summary, bar)
+        _collect(((futures[f], f.result) for f in as_completed(futures)), finish, summary, bar)
     except BaseException:
         pool.shutdown(wait=False, cancel_futures=True)
         raise
@@ -157,8 +230,8 @@ def _run_dask(pending, scheduler, finish, summary, bar):
         # pure=False: the case's identity is ours (its key), not dask's token.
         futures = {client.submit(_cases.compute_case, c, pure=False): c for c in pending}
         try:
-            _collect(distributed.as_completed(list(futures), loop=client.loop), futures, finish,
-                     summary, bar)
+            done = distributed.as_completed(list(futures), loop=client.loop)
+            _collect(((futures[f], f.result) for f in done), finish, summary, bar)
         except BaseException:
             client.cancel(list(futures))
             raise

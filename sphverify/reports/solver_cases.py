@@ -1,9 +1,9 @@
-"""Solver-level cases and claims (the paper's Figures 8-11), behind an availability check.
+"""Solver-level cases and claims (the paper's Figures 8-11).
 
-The channel solver (``sphverify.simulate``) is optional for the report:
-:func:`solver_available` says whether it can be imported, and without it every
-claim here is reported as ``not run (solver not available)``. The thresholds
-below are fixed in code, before any run, as for the continuous claims.
+The channel runs of ``sphverify.simulate``; a run that raises is reported as a
+failed case and its claims as ``failed`` (``reproduce --skip-solver`` leaves the
+whole study out: ``not run (solver skipped)``). The thresholds below are fixed in
+code, before any run, as for the continuous claims.
 
 Conventions: x-periodic channel 0 <= y <= B = 1, L = 2, MVT, kernel ``gaussian3``
 (the companion Couette runs: the untruncated ``gaussian``), dx/h = 0.5, started
@@ -13,15 +13,14 @@ exact solution gives dev = 0 to rounding.
 """
 from __future__ import annotations
 
-import importlib
-import importlib.util
-
 import numpy as np
 
+from ..scenes.simulate import simulate
+from ..verification.convergence import observed_order
 from .cases import Case, CaseKind, register_kind
-from .claims import AGREES, DISAGREES, Claim, NotRun, Outcome
+from .claims import AGREES, DISAGREES, Claim, Outcome
 
-__all__ = ["solver_available", "solver_settings", "run_case", "solver_cases", "channel_case",
+__all__ = ["solver_settings", "run_case", "solver_cases", "channel_case",
            "couette_cases", "couette_companion_cases", "poiseuille_cases", "profile_cases",
            "initial_slope", "SOLVER_CLAIMS"]
 
@@ -57,17 +56,6 @@ _SETTINGS = {
 _MAX_SAMPLES = 2000
 
 
-def solver_available() -> bool:
-    """True if ``sphverify.scenes.simulate`` exists and is callable (the solver may be absent)."""
-    if importlib.util.find_spec("sphverify.scenes") is None:
-        return False
-    try:
-        module = importlib.import_module("sphverify.scenes.simulate")
-    except Exception:  # a half-written solver is "not available", not a crash of the report
-        return False
-    return callable(getattr(module, "simulate", None))
-
-
 def solver_settings(level: str) -> dict:
     """The solver study of `level` (``"quick"`` or ``"full"``)."""
     return _SETTINGS[level]
@@ -81,8 +69,6 @@ def _thin(n: int) -> np.ndarray:
 
 def run_case(p: dict) -> dict:
     """One channel run; the JSON result keeps dev(t), the final profile and the run's cost."""
-    from ..scenes.simulate import simulate
-
     r = simulate(p["scene"], p["wall"], p["operator"], kernel=p["kernel"], h=p["h"],
                  dx_over_h=p["dx_over_h"], start="steady", t_end=p["t_end"])
     e = np.asarray(r.kinetic_energy, dtype=float)
@@ -129,19 +115,9 @@ def profile_cases(plan):
 
 
 def solver_cases(plan) -> list[Case]:
-    """Every solver case of `plan` (empty list if the solver is not available)."""
-    if not solver_available():
-        return []
+    """Every solver case of `plan`."""
     return list(dict.fromkeys(couette_cases(plan) + couette_companion_cases(plan)
                               + poiseuille_cases(plan) + profile_cases(plan)))
-
-
-def _guard(decide):
-    def wrapped(get, plan):
-        if not solver_available():
-            raise NotRun("solver not available")
-        return decide(get, plan)
-    return wrapped
 
 
 def initial_slope(t, dev) -> float:
@@ -171,8 +147,6 @@ def _couette_exact_with(cases_of):
 
 
 def _couette_slope(get, plan):
-    from ..convergence import observed_order
-
     cases = couette_cases(plan, ("gp-u0m",))
     h = np.array([c.p["h"] for c in cases])
     slopes = np.array([initial_slope(get(c)["t"], get(c)["dev"]) for c in cases])
@@ -210,7 +184,7 @@ SOLVER_CLAIMS = (
           "Couette flow: GP-ASM and Takeda accept the exact (linear) solution exactly.",
           lambda: f"max_t |E_k/E_k(0) − 1| ≤ {COUETTE_EXACT_TOL:g}, every h (MVT)",
           "solver", "couette_energy.png", _asm_takeda_couette,
-          _guard(_couette_exact_with(_asm_takeda_couette)), "V.D2, V.D3"),
+          _couette_exact_with(_asm_takeda_couette), "V.D2, V.D3"),
     Claim("couette-asm-takeda-exact-gaussian",
           "Companion (not in the paper): with the untruncated Gaussian, GP-ASM and Takeda accept "
           "Couette exactly; the gaussian3 loss is its dW/dq jump at q = 3, crossed once the "
@@ -218,25 +192,25 @@ SOLVER_CLAIMS = (
           lambda: (f"max_t |E_k/E_k(0) − 1| ≤ {COUETTE_EXACT_TOL:g}, every h (MVT, kernel "
                    f"{COMPANION_KERNEL})"),
           "solver", "couette_energy.png", couette_companion_cases,
-          _guard(_couette_exact_with(couette_companion_cases)), "V.D2 (companion)"),
+          _couette_exact_with(couette_companion_cases), "V.D2 (companion)"),
     Claim("couette-u0m-finite-slope",
           "Couette flow: GP-U0M loses energy with a finite initial slope that does not vanish "
           "with h.",
           lambda: (f"slope of E_k/E_k(0) over the first {SLOPE_STEPS} steps < 0 at every h and "
                    f"p in |slope| ~ h^p ≤ {SLOPE_EXPONENT_MAX:g}"),
           "solver", "couette_energy.png", lambda plan: couette_cases(plan, ("gp-u0m",)),
-          _guard(_couette_slope), "V.D2, Fig. 8"),
+          _couette_slope, "V.D2, Fig. 8"),
     Claim("poiseuille-asm-smaller",
           "Poiseuille flow: the ASM energy deviation is about ten times smaller than U0M's, "
           "and both shrink with h.",
           lambda: (f"|dev(t_end)| U0M/ASM ≥ {ASM_RATIO_MIN:g} at every h, and finest < coarsest "
                    "for both"),
           "solver", "poiseuille_energy.png", lambda plan: poiseuille_cases(plan, ("gp-asm", "gp-u0m")),
-          _guard(_poiseuille_ratio),
+          _poiseuille_ratio,
           "V.E2, Figs. 9-10"),
     Claim("poiseuille-asm-profile",
           f"Poiseuille flow: the ASM velocity error is negligible at h = {PROFILE_H:g}, dx/h = 0.5.",
           lambda: f"max|u − u_exact| / max u_exact ≤ {PROFILE_TOL:g}",
-          "solver", "poiseuille_profile.png", profile_cases, _guard(_poiseuille_profile),
+          "solver", "poiseuille_profile.png", profile_cases, _poiseuille_profile,
           "V.E2, Fig. 11"),
 )

@@ -15,8 +15,7 @@ from typing import Callable
 from . import figures as _fig
 from .cases import continuous_cases
 from .claims import CONTINUOUS_CLAIMS
-from . import discrete_cases as _dc
-from . import solver_cases as _sc
+from .discrete_cases import gap_cases
 from .solver_cases import SOLVER_CLAIMS, solver_cases
 
 __all__ = ["Study", "FigureSpec", "STUDIES", "CONTINUOUS", "SOLVER", "DISCRETE"]
@@ -40,7 +39,8 @@ class Study:
     id : str
     available : callable
         ``available() -> bool``; an unavailable study's claims are reported as
-        ``not run (<unavailable>)``.
+        ``not run (<unavailable>)``. Only for a study that needs a third-party extra:
+        every part of sphverify is always there (the studies below return True).
     unavailable : str
         Why it is not run when `available` is False.
     cases : callable
@@ -61,6 +61,11 @@ class Study:
     solver_layer: bool = False
 
 
+def _always() -> bool:
+    """The availability of a study built on sphverify alone."""
+    return True
+
+
 def _continuous(plan):
     groups = continuous_cases(plan.ladder, plan.points)
     return groups["profiles"] + groups["slip"]
@@ -71,7 +76,7 @@ def _profile(field, wall):
 
 
 CONTINUOUS = Study(
-    "continuous", lambda: True, "", _continuous, CONTINUOUS_CLAIMS,
+    "continuous", _always, "", _continuous, CONTINUOUS_CLAIMS,
     tuple(FigureSpec(f"laplacian_{field}_{wall}.png",
                      f"Laplacian, {field} field, {wall} ({paper})", _profile(field, wall))
           for field, wall, paper in (
@@ -83,8 +88,7 @@ CONTINUOUS = Study(
                   _fig.takeda_figure)))
 
 SOLVER = Study(
-    # looked up at call time, so that the check follows the solver's state (and tests can patch it)
-    "solver", lambda: _sc.solver_available(), "solver not available", solver_cases, SOLVER_CLAIMS,
+    "solver", _always, "", solver_cases, SOLVER_CLAIMS,
     (FigureSpec("couette_energy.png", "Couette kinetic energy (Fig. 8)", _fig.couette_energy_figure),
      FigureSpec("poiseuille_energy.png", "Poiseuille kinetic energy (Figs. 9-10, and Takeda)",
                 _fig.poiseuille_energy_figure),
@@ -95,8 +99,7 @@ SOLVER = Study(
     solver_layer=True)
 
 DISCRETE = Study(
-    "discrete", lambda: _dc.discrete_available(), "lattice operator not available",
-    _dc.gap_cases, (),
+    "discrete", _always, "", gap_cases, (),
     tuple(FigureSpec(f"discrete_gap_{field}.png",
                      f"Discrete versus continuous Laplacian, {field} field (not in the paper)",
                      partial(_fig.discrete_gap_figure, field=field))

@@ -169,7 +169,7 @@ def test_progress_bars_are_quiet_off_a_terminal(report_copy, capsys):
     assert captured.out == "" and captured.err == ""
 
 
-def test_a_failing_case_is_reported_not_run_and_not_cached(report_copy, monkeypatch):
+def test_a_failing_case_is_reported_failed_and_not_cached(report_copy, monkeypatch):
     from sphverify.reports import cases
 
     real = cases.compute_case
@@ -185,5 +185,10 @@ def test_a_failing_case_is_reported_not_run_and_not_cached(report_copy, monkeypa
     result = reproduce(report_copy, ladder=LADDER, solver=False)
     assert result.run.failed == {bad.key: "FloatingPointError: boom"}
     outcome = result.outcomes["quadratic-wall-values"]
-    assert outcome.status == "not run" and "case failed: FloatingPointError: boom" in outcome.measured
+    assert outcome.status == "failed" and "case failed: FloatingPointError: boom" in outcome.measured
     assert not (report_copy / "results" / f"{bad.key}.json").exists()
+    # the report names the failed case, with its error and traceback
+    md = (report_copy / "report.md").read_text()
+    assert "## Failed cases" in md and f"`{bad.key}`: FloatingPointError: boom" in md
+    assert "Traceback (most recent call last)" in md and "**failed**" in md
+    assert "FloatingPointError: boom" in (report_copy / "report.html").read_text()

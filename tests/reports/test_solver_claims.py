@@ -1,4 +1,4 @@
-"""Solver claims: guarded by the solver's availability, decided by their fixed thresholds.
+"""Solver claims: decided by their fixed thresholds; a failing run fails them, never "not run".
 
 The channel runs are replaced by synthetic results with known answers, so these
 tests check the decision rules without running the solver.
@@ -8,7 +8,7 @@ import pytest
 
 from sphverify.reports import figures, solver_cases as sc
 from sphverify.reports.cases import LEVELS
-from sphverify.reports.claims import NotRun, evaluate
+from sphverify.reports.claims import CaseFailed, NotRun, evaluate
 
 PLAN = LEVELS["quick"]
 CLAIMS = {c.id: c for c in sc.SOLVER_CLAIMS}
@@ -39,20 +39,27 @@ def synthetic(*, asm_dev=0.0, slope_exponent=0.0, ratio=10.0, profile_error=1e-4
     return get
 
 
-@pytest.fixture
-def available(monkeypatch):
-    monkeypatch.setattr(sc, "solver_available", lambda: True)
+def test_a_failing_solver_fails_every_solver_claim(monkeypatch, tmp_path):
+    from sphverify.reports.runner import run_cases
+    from sphverify.reports.store import ResultStore
 
+    def broken(*args, **kwargs):
+        raise RuntimeError("solver bug")
 
-def test_without_the_solver_every_solver_claim_is_not_run(monkeypatch):
-    monkeypatch.setattr(sc, "solver_available", lambda: False)
-    assert sc.solver_cases(PLAN) == []
+    monkeypatch.setattr(sc, "simulate", broken)
+    cases = sc.solver_cases(PLAN)
+    assert cases
+    run = run_cases(cases, ResultStore(tmp_path))
+    assert set(run.failed) == {c.key for c in cases} and not run.records
+    assert set(run.failed.values()) == {"RuntimeError: solver bug"}
+    assert all("RuntimeError: solver bug" in tb and "broken" in tb for tb in run.tracebacks.values())
     for claim in sc.SOLVER_CLAIMS:
-        outcome = evaluate(claim, synthetic(), PLAN)  # even with results at hand
-        assert (outcome.status, outcome.measured) == ("not run", "not run (solver not available)")
+        outcome = evaluate(claim, run.result, PLAN)
+        assert (outcome.status, outcome.measured) == (
+            "failed", "failed (case failed: RuntimeError: solver bug)")
 
 
-def test_missing_runs_are_not_run(available):
+def test_missing_runs_are_not_run():
     def get(case):
         raise NotRun("case failed: DivergedError")
 
@@ -60,7 +67,16 @@ def test_missing_runs_are_not_run(available):
         assert evaluate(claim, get, PLAN).status == "not run"
 
 
-def test_solver_cases_cover_every_claim(available):
+def test_failed_runs_are_failed():
+    def get(case):
+        raise CaseFailed("case failed: DivergedError")
+
+    for claim in sc.SOLVER_CLAIMS:
+        outcome = evaluate(claim, get, PLAN)
+        assert outcome.status == "failed" and "DivergedError" in outcome.measured
+
+
+def test_solver_cases_cover_every_claim():
     cases = set(sc.solver_cases(PLAN))
     for claim in sc.SOLVER_CLAIMS:
         assert set(claim.cases(PLAN)) <= cases
@@ -71,7 +87,7 @@ def test_solver_cases_cover_every_claim(available):
     assert all(c.p["kernel"] == "gaussian3" for c in cases - companions)
 
 
-def test_the_paper_couette_claim_and_its_companion_differ_only_in_the_kernel(available):
+def test_the_paper_couette_claim_and_its_companion_differ_only_in_the_kernel():
     paper = CLAIMS["couette-asm-takeda-exact"].cases(PLAN)
     companion = CLAIMS["couette-asm-takeda-exact-gaussian"].cases(PLAN)
     strip = [{k: v for k, v in c.p.items() if k != "kernel"} for c in paper]
@@ -99,7 +115,7 @@ def test_the_paper_couette_claim_and_its_companion_differ_only_in_the_kernel(ava
     ("poiseuille-asm-smaller", {"ratio": 10.0}, {"ratio": 2.0}),
     ("poiseuille-asm-profile", {"profile_error": 1e-4}, {"profile_error": 0.05}),
 ])
-def test_each_solver_claim_agrees_and_disagrees_on_known_data(available, claim, good, bad):
+def test_each_solver_claim_agrees_and_disagrees_on_known_data(claim, good, bad):
     assert evaluate(CLAIMS[claim], synthetic(**good), PLAN).status == "agrees"
     assert evaluate(CLAIMS[claim], synthetic(**bad), PLAN).status == "disagrees"
 
@@ -109,7 +125,7 @@ def test_initial_slope_of_a_straight_line():
     assert sc.initial_slope(t, 2.0 - 0.25 * t) == pytest.approx(-0.25)
 
 
-def test_solver_figures_draw_from_stored_results(available, tmp_path):
+def test_solver_figures_draw_from_stored_results(tmp_path):
     import matplotlib.pyplot as plt
 
     get = synthetic()
@@ -144,7 +160,7 @@ SOLVER_FIGURES = ("couette_energy.png", "poiseuille_energy.png", "poiseuille_tak
 
 
 def test_reproduce_with_a_solver_runs_decides_and_draws_the_solver_study(
-        available, monkeypatch, report_copy, count_computed):
+        monkeypatch, report_copy, count_computed):
     import sys
     from types import ModuleType
 
@@ -197,9 +213,20 @@ def test_discrete_gap_is_rounding_for_continued_linear_fields_and_shrinks_for_th
     assert 1e-4 < gaps[0] < 1e-3 and gaps[1] < 0.2 * gaps[0]
 
 
-def test_without_the_lattice_operator_the_gap_study_has_no_cases(monkeypatch):
+def test_a_failing_lattice_operator_fails_the_gap_cases(monkeypatch, tmp_path):
     from sphverify.reports import discrete_cases as dc, studies
+    from sphverify.reports.runner import run_cases
+    from sphverify.reports.store import ResultStore
 
-    monkeypatch.setattr(dc, "discrete_available", lambda: False)
-    assert dc.gap_cases(PLAN) == [] and not studies.DISCRETE.available()
+    def broken(*args, **kwargs):
+        raise RuntimeError("lattice bug")
+
+    monkeypatch.setattr(dc, "discrete_laplacian", broken)
+    cases = dc.gap_cases(PLAN)
+    run = run_cases(cases, ResultStore(tmp_path))
+    assert cases and set(run.failed) == {c.key for c in cases}
+    assert set(run.failed.values()) == {"RuntimeError: lattice bug"}
+    with pytest.raises(CaseFailed, match="case failed: RuntimeError: lattice bug"):
+        run.result(cases[0])
+    assert studies.DISCRETE.available() and studies.SOLVER.available()
     assert studies.DISCRETE.solver_layer and studies.SOLVER.solver_layer

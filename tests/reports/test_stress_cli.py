@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from sphverify.reports.cli import main
+from sphverify.cli import main
 from sphverify.reports.stress_cli import STRESS_LEVELS
 
 PNG = b"\x89PNG\r\n\x1a\n"

@@ -4,7 +4,7 @@ import pytest
 from sphverify.reports import cases, reproduce as rp, studies
 from sphverify.reports.cases import Case, CaseKind
 from sphverify.reports.claims import AGREES, DISAGREES, Claim, Outcome
-from sphverify.reports.cli import main
+from sphverify.cli import main
 
 LADDER = (0.1, 0.05)  # the ladder of the `base_report` fixture (conftest.py)
 

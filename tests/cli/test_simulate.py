@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from sphverify.reports.simulate_cli import add_simulate_parser
+from sphverify.cli.simulate import add_parser as add_simulate_parser
 
 
 def _parser():

@@ -4,7 +4,7 @@ import json
 import pytest
 
 from sphverify.reports import cases
-from sphverify.reports.cli import main
+from sphverify.cli import main
 
 LADDER = ["0.1", "0.05"]  # the ladder of the `base_report` fixture (conftest.py)
 

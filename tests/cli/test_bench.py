@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from sphverify.reports.cli import main
+from sphverify.cli import main
 
 
 def _fake_json(tmp_path):

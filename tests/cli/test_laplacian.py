@@ -5,7 +5,7 @@ import math
 import pytest
 from scipy.special import erfc
 
-from sphverify.reports.cli import main
+from sphverify.cli import main
 
 
 def test_table_of_the_readme_command(capsys):
