@@ -161,15 +161,10 @@ SOLVER_FIGURES = ("couette_energy.png", "poiseuille_energy.png", "poiseuille_tak
 
 def test_reproduce_with_a_solver_runs_decides_and_draws_the_solver_study(
         monkeypatch, report_copy, count_computed):
-    import sys
-    from types import ModuleType
-
     from sphverify.reports import discrete_cases as dc
     from sphverify.reports.reproduce import reproduce
 
-    fake = ModuleType("sphverify.scenes.simulate")
-    fake.simulate = _fake_simulate
-    monkeypatch.setitem(sys.modules, "sphverify.scenes.simulate", fake)
+    monkeypatch.setattr(sc, "simulate", _fake_simulate)
     # the lattice sums are real (they are cheap): a tiny dx/h ladder keeps the test fast
     monkeypatch.setitem(dc._SETTINGS, "quick", {"dx_over_h": (0.5, 0.25),
                                                 "kernels": ("gaussian3", "gaussian")})
