@@ -16,7 +16,23 @@ __all__ = ["load_benchmarks", "work_precision"]
 
 
 def load_benchmarks(path) -> list[dict]:
-    """Rows (name, panel, curve, mean seconds, error, extra_info) from a pytest-benchmark JSON file."""
+    """Rows (name, panel, curve, mean seconds, error, extra_info) from a pytest-benchmark JSON file.
+
+    Parameters
+    ----------
+    path : path-like
+        The file written by ``pytest --benchmark-json=PATH``.
+
+    Returns
+    -------
+    list of dict
+        One per benchmark: ``name, panel, curve, seconds, error, info``.
+
+    Raises
+    ------
+    InputError
+        If the file does not exist, is not JSON or is not pytest-benchmark output.
+    """
     p = Path(path)
     try:
         data = json.loads(p.read_text())
@@ -39,7 +55,19 @@ def load_benchmarks(path) -> list[dict]:
 def work_precision(path, out_dir, *, title="work-precision") -> tuple[Path, Path]:
     """Write ``work_precision.png`` (log-log wall time against error) and ``work_precision.md``.
 
-    Returns the paths of the figure and the table.
+    Parameters
+    ----------
+    path : path-like
+        pytest-benchmark JSON file (see :func:`load_benchmarks`).
+    out_dir : path-like
+        Output directory (created).
+    title : str, optional
+        Title of the figure and the table.
+
+    Returns
+    -------
+    tuple of Path
+        The figure and the table.
     """
     import matplotlib
     matplotlib.use("Agg")

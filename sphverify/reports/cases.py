@@ -21,8 +21,15 @@ import numpy as np
 
 import sphverify
 
+from .._validate import choice
+from ..fields import FIELDS
+from ..operators import laplacian
+
 __all__ = ["Case", "CaseKind", "CASE_KINDS", "register_kind", "compute_case",
-           "profile_case", "slip_case", "continuous_cases", "q_grid", "Plan", "LEVELS"]
+           "profile_case", "slip_case", "continuous_cases", "q_grid", "Plan", "LEVELS", "SPACINGS"]
+
+#: Spacings of the heights of a profile (:func:`q_grid`).
+SPACINGS = ("lin", "log")
 
 
 @dataclass(frozen=True)
@@ -43,7 +50,19 @@ class Case:
 
     @classmethod
     def make(cls, kind: str, **params) -> "Case":
-        """Build a case from keyword parameters (sorted, so the order of arguments is irrelevant)."""
+        """Build a case from keyword parameters (sorted, so the order of arguments is irrelevant).
+
+        Parameters
+        ----------
+        kind : str
+            Id of a registered :class:`CaseKind`.
+        **params
+            The parameters: JSON scalars (str, int, float, bool, None).
+
+        Returns
+        -------
+        Case
+        """
         return cls(kind, tuple(sorted(params.items())))
 
     @property
@@ -79,15 +98,43 @@ CASE_KINDS: dict[str, CaseKind] = {}
 
 
 def register_kind(kind: CaseKind) -> CaseKind:
-    """Add a case kind; a duplicate id is a bug, not an override."""
+    """Add a case kind to :data:`CASE_KINDS`; a duplicate id is a bug, not an override.
+
+    Parameters
+    ----------
+    kind : CaseKind
+        The kind.
+
+    Returns
+    -------
+    CaseKind
+        `kind`.
+
+    Raises
+    ------
+    ValueError
+        If another kind has its id.
+    """
     if CASE_KINDS.setdefault(kind.id, kind) is not kind:
         raise ValueError(f"case kind {kind.id!r} is already registered")
     return kind
 
 
 def compute_case(case: Case) -> tuple[dict, float]:
-    """Compute `case`; returns ``(result, seconds)``.
+    """Compute `case`.
 
+    Parameters
+    ----------
+    case : Case
+        The case.
+
+    Returns
+    -------
+    tuple
+        ``(result, seconds)``: its JSON result and what computing it cost.
+
+    Notes
+    -----
     Module-level so that it pickles by reference to spawned workers and dask.
     The solver and discrete-lattice kinds are registered on import of their
     modules, which a fresh worker process has not done yet, hence the lazy import.
@@ -103,17 +150,28 @@ def compute_case(case: Case) -> tuple[dict, float]:
 # --------------------------------------------------------------------------- continuous level
 
 def q_grid(q_min: float, q_max: float, points: int, spacing: str) -> np.ndarray:
-    """Heights in units of h: ``linspace`` or ``geomspace`` (the latter for the 1/y slip growth)."""
-    if spacing == "log":
+    """Heights in units of h: ``linspace`` or ``geomspace`` (the latter for the 1/y slip growth).
+
+    Parameters
+    ----------
+    q_min, q_max : float
+        First and last height in units of h (``q_min > 0`` for ``"log"``).
+    points : int
+        Number of heights.
+    spacing : {"lin", "log"}
+        Equal steps or equal ratios.
+
+    Returns
+    -------
+    ndarray, shape (points,)
+    """
+    if choice("spacing", spacing, SPACINGS) == "log":
         return np.geomspace(q_min, q_max, points)
     return np.linspace(q_min, q_max, points)
 
 
 def _laplacian_profile(p: dict) -> dict:
     """Continuous Laplacian on ``y = q h`` and the exact f'' there."""
-    from ..fields import FIELDS
-    from ..operators import laplacian
-
     q = q_grid(p["q_min"], p["q_max"], p["points"], p["spacing"])
     y = q * p["h"]
     value = laplacian(p["field"], p["wall"], p["operator"], p["kernel"], p["h"], y, p["Uw"])
@@ -126,14 +184,50 @@ register_kind(CaseKind("laplacian-profile", _laplacian_profile))
 
 def profile_case(field, wall, operator, h, *, kernel="gaussian3", Uw=0.0, q_min=0.0, q_max=6.0,
                  points=121, spacing="lin") -> Case:
-    """A ``laplacian-profile`` case (floats rounded to 15 digits so 0.1 hashes the same everywhere)."""
+    """A ``laplacian-profile`` case (floats rounded to 15 digits so 0.1 hashes the same everywhere).
+
+    Parameters
+    ----------
+    field, wall, operator : str
+        Ids of the manufactured field, the wall model and the viscous operator.
+    h : float
+        Smoothing length (B = 1).
+    kernel : str, optional
+        Kernel id.
+    Uw : float, optional
+        Wall velocity.
+    q_min, q_max : float, optional
+        Range of heights in units of h.
+    points : int, optional
+        Number of heights.
+    spacing : {"lin", "log"}, optional
+        See :func:`q_grid`.
+
+    Returns
+    -------
+    Case
+    """
     return Case.make("laplacian-profile", field=field, wall=wall, operator=operator,
                      kernel=kernel, h=float(f"{h:.15g}"), Uw=float(Uw), q_min=float(q_min),
                      q_max=float(q_max), points=int(points), spacing=spacing)
 
 
 def slip_case(wall, operator, h, points) -> Case:
-    """Linear field f = y with Uw = SLIP_UW (slip), log-spaced 1e-3 <= y/h <= 3, points // 3 heights."""
+    """Linear field f = y with Uw = SLIP_UW (slip), log-spaced 1e-3 <= y/h <= 3, points // 3 heights.
+
+    Parameters
+    ----------
+    wall, operator : str
+        Ids of the wall model and the viscous operator.
+    h : float
+        Smoothing length.
+    points : int
+        Heights of the level's profiles; the slip case has ``max(points // 3, 10)``.
+
+    Returns
+    -------
+    Case
+    """
     return profile_case("linear", wall, operator, h, Uw=SLIP_UW, q_min=1e-3, q_max=3.0,
                         points=max(points // 3, 10), spacing="log")
 

@@ -97,7 +97,8 @@ class Claim:
     cases : callable
         ``cases(plan) -> list of Case`` the claim needs.
     decide : callable
-        ``decide(get, plan) -> Outcome``; ``get(case)`` returns a stored result or raises NotRun.
+        ``decide(get, plan) -> Outcome``; ``get(case)`` returns a stored result or raises
+        :class:`CaseFailed` (the case raised) or :class:`NotRun` (no result).
     paper : str
         Where the paper states it.
     """

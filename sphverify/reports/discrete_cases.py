@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import choice
 from ..fields import FIELDS
 from ..operators import laplacian
 from ..solver.discrete import discrete_laplacian
@@ -50,7 +51,7 @@ def gap_settings(level: str) -> dict:
     dict
         ``"dx_over_h"``: tuple of dx/h; ``"kernels"``: tuple of kernel ids.
     """
-    return _SETTINGS[level]
+    return _SETTINGS[choice("level", level, _SETTINGS)]
 
 
 def _gap(p: dict) -> dict:

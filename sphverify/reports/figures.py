@@ -111,7 +111,26 @@ def _profiles(ax, get, plan, field, wall, op):
 
 
 def profile_figure(get, plan, path, *, field: str, wall: str) -> str:
-    """L(y) against y/h, one curve per h, for MVT and MCGVT side by side (Figures 4-7)."""
+    """L(y) against y/h, one curve per h, for MVT and MCGVT side by side (Figures 4-7).
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+    field : str
+        Id of the manufactured field.
+    wall : str
+        Id of the wall model.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     fig = _new(len(OPERATORS_STUDIED))
     for ax, op in zip(fig.subplots(1, len(OPERATORS_STUDIED), squeeze=False)[0], OPERATORS_STUDIED):
         _profiles(ax, get, plan, field, wall, op)
@@ -121,8 +140,17 @@ def profile_figure(get, plan, path, *, field: str, wall: str) -> str:
             "error is a function of y/h alone); dashed: exact.")
 
 
-def norm_table(get, plan, operator="mvt") -> list[dict]:
+def norm_table(get, plan, *, operator="mvt") -> list[dict]:
     """L∞, L2, L1 of L − f'' over 0 <= y <= 6h per field, wall (U0M, ASM) and h, with fitted slopes.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    operator : str, optional
+        Id of the viscous operator.
 
     Returns
     -------
@@ -150,7 +178,22 @@ def norm_table(get, plan, operator="mvt") -> list[dict]:
 
 
 def norms_figure(get, plan, path) -> str:
-    """Error norms against h with fitted slopes (not in the paper)."""
+    """Error norms against h with fitted slopes (not in the paper).
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     rows = norm_table(get, plan)
     fig = _new(3, width=4.4)
     for ax, name, title in zip(fig.subplots(1, 3), ("linf", "l2", "l1"),
@@ -169,7 +212,22 @@ def norms_figure(get, plan, path) -> str:
 
 
 def takeda_figure(get, plan, path) -> str:
-    """Takeda: quadratic-field profiles, and the 1/y growth when u(0+) != Uw (slip)."""
+    """Takeda: quadratic-field profiles, and the 1/y growth when u(0+) != Uw (slip).
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     fig = _new(2)
     ax1, ax2 = fig.subplots(1, 2)
     _profiles(ax1, get, plan, "quadratic", "takeda", "mvt")
@@ -203,6 +261,20 @@ def couette_energy_figure(get, plan, path) -> str:
     Left: the whole run. Middle: the first SLOPE_STEPS steps of the coarsest h (Fig. 8(b)),
     with the fitted initial slopes the U0M claim measures. Right: |dev| of GP-ASM and Takeda
     on a log axis, gaussian3 (the paper's kernel) against the untruncated Gaussian.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
     """
     ladder = list(solver_settings(plan.level)["ladder"])
     fig = _new(3, width=4.6, height=4.0)
@@ -266,7 +338,22 @@ def couette_energy_figure(get, plan, path) -> str:
 
 
 def poiseuille_energy_figure(get, plan, path) -> str:
-    """Poiseuille E_k/E_k(0) − 1 against t, GP-ASM, GP-U0M (Figs. 9-10) and Takeda, one curve per h."""
+    """Poiseuille E_k/E_k(0) − 1 against t, GP-ASM, GP-U0M (Figs. 9-10) and Takeda, one curve per h.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     ladder = list(solver_settings(plan.level)["ladder"])
     walls = ("gp-asm", "gp-u0m", "takeda")
     fig = _new(len(walls), width=4.6)
@@ -286,7 +373,22 @@ def poiseuille_energy_figure(get, plan, path) -> str:
 
 
 def poiseuille_takeda_figure(get, plan, path) -> str:
-    """|E_k/E_k(0) − 1| of Takeda next to GP-ASM and GP-U0M on Poiseuille, one panel per h."""
+    """|E_k/E_k(0) − 1| of Takeda next to GP-ASM and GP-U0M on Poiseuille, one panel per h.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     ladder = list(solver_settings(plan.level)["ladder"])
     fig = _new(len(ladder), width=4.2)
     axes = fig.subplots(1, len(ladder), squeeze=False)[0]
@@ -317,7 +419,22 @@ def poiseuille_takeda_figure(get, plan, path) -> str:
 
 
 def poiseuille_profile_figure(get, plan, path) -> str:
-    """Final Poiseuille velocity against the exact profile at h = 0.02, dx/h = 0.5 (Fig. 11), and its error."""
+    """Final Poiseuille velocity against the exact profile at h = 0.02, dx/h = 0.5 (Fig. 11), and its error.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+
+    Returns
+    -------
+    str
+        The caption.
+    """
     fig = _new(2, width=4.8)
     ax1, ax2 = fig.subplots(1, 2)
     for c in profile_cases(plan):
@@ -345,6 +462,22 @@ def discrete_gap_figure(get, plan, path, *, field: str) -> str:
     Rows: gaussian3 values, gaussian values (markers: row means on the lattice, one series per
     dx/h; line: the continuous ``sphverify.laplacian``; dashed: exact f''), and the gap
     |discrete − continuous| on a log axis for both kernels. Columns: wall models.
+
+    Parameters
+    ----------
+    get : callable
+        ``get(case) -> dict``: the stored result of a case (raises NotRun when it has none).
+    plan : Plan
+        The resolution of the report.
+    path : path-like
+        The PNG file to write.
+    field : str
+        Id of the manufactured field.
+
+    Returns
+    -------
+    str
+        The caption.
     """
     s = gap_settings(plan.level)
     ratios, kernels = s["dx_over_h"], s["kernels"]

@@ -28,7 +28,20 @@ def _table(headers, rows, classes=None) -> str:
 
 
 def render_html(doc, base_dir) -> str:
-    """The report of `doc` as HTML, with the PNGs of ``doc.figures`` read from `base_dir` and embedded."""
+    """The report of `doc` as HTML, with the PNGs of ``doc.figures`` read from `base_dir` and embedded.
+
+    Parameters
+    ----------
+    doc : ReportData
+        The content (:class:`~sphverify.reports.document.ReportData`).
+    base_dir : path-like
+        The report directory: ``doc.figures`` paths are relative to it.
+
+    Returns
+    -------
+    str
+        One self-contained HTML document.
+    """
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{escape(doc.title)}</title>"
              f"<style>{_CSS}</style></head><body><h1>{escape(doc.title)}</h1>"]
     s = doc.summary

@@ -20,7 +20,17 @@ def _fmt(v) -> str:
 
 
 def render_markdown(doc) -> str:
-    """The report of `doc` (a :class:`~sphverify.reports.document.ReportData`) as Markdown text."""
+    """The report of `doc` as Markdown text.
+
+    Parameters
+    ----------
+    doc : ReportData
+        The content (:class:`~sphverify.reports.document.ReportData`); nothing is computed here.
+
+    Returns
+    -------
+    str
+    """
     out = [f"# {doc.title}", ""]
     s = doc.summary
     out += [f"Claims: {s.get('agrees', 0)} agree, {s.get('disagrees', 0)} disagree, "

@@ -133,7 +133,9 @@ def run_cases(cases, store: ResultStore, *, jobs: int = 1, scheduler=None, force
     Parameters
     ----------
     cases : sequence of Case
+        The cases (one listed twice is computed once).
     store : ResultStore
+        Where finished cases are stored and looked up.
     jobs : int
         1: in this process. > 1: a process pool of that size (``spawn`` context:
         numba's compiled state and threads do not survive ``fork`` reliably; each
@@ -144,10 +146,13 @@ def run_cases(cases, store: ResultStore, *, jobs: int = 1, scheduler=None, force
         Recompute cases already stored.
     progress : bool, optional
         Show a progress bar; default: only if stdout is a terminal.
+    desc : str, optional
+        Label of the progress bar.
 
     Returns
     -------
     RunSummary
+        A case that raised is in ``failed`` and ``tracebacks``, not in ``records``.
 
     Raises
     ------

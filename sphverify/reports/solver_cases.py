@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import choice
 from ..scenes.simulate import simulate
 from ..verification.convergence import observed_order
 from .cases import Case, CaseKind, register_kind
@@ -57,8 +58,20 @@ _MAX_SAMPLES = 2000
 
 
 def solver_settings(level: str) -> dict:
-    """The solver study of `level` (``"quick"`` or ``"full"``)."""
-    return _SETTINGS[level]
+    """The solver study of `level`.
+
+    Parameters
+    ----------
+    level : {"quick", "full"}
+        The report's level.
+
+    Returns
+    -------
+    dict
+        ``"ladder"`` (h values) and the end times ``"couette_t_end"``, ``"poiseuille_t_end"``,
+        ``"profile_t_end"`` (None: the paper's stopping criterion).
+    """
+    return _SETTINGS[choice("level", level, _SETTINGS)]
 
 
 def _thin(n: int) -> np.ndarray:
@@ -68,7 +81,19 @@ def _thin(n: int) -> np.ndarray:
 
 
 def run_case(p: dict) -> dict:
-    """One channel run; the JSON result keeps dev(t), the final profile and the run's cost."""
+    """One channel run; the JSON result keeps dev(t), the final profile and the run's cost.
+
+    Parameters
+    ----------
+    p : dict
+        The parameters of a ``channel-run`` case (:func:`channel_case`).
+
+    Returns
+    -------
+    dict
+        ``t``, ``dev`` (thinned to about 2000 samples, the first steps all kept), the final
+        ``y``, ``u``, ``u_exact``, and ``steps``, ``wall_time``.
+    """
     r = simulate(p["scene"], p["wall"], p["operator"], kernel=p["kernel"], h=p["h"],
                  dx_over_h=p["dx_over_h"], start="steady", t_end=p["t_end"])
     e = np.asarray(r.kinetic_energy, dtype=float)
@@ -82,46 +107,132 @@ def run_case(p: dict) -> dict:
 register_kind(CaseKind("channel-run", run_case))
 
 
-def channel_case(scene, wall, h, t_end, operator="mvt", kernel=KERNEL) -> Case:
-    """A ``channel-run`` case (kernel: the paper's ``gaussian3`` unless told)."""
+def channel_case(scene, wall, h, t_end, *, operator="mvt", kernel=KERNEL) -> Case:
+    """A ``channel-run`` case (kernel: the paper's ``gaussian3`` unless told), at dx/h = DX_OVER_H.
+
+    Parameters
+    ----------
+    scene, wall : str
+        Ids of the scene and the wall model.
+    h : float
+        Smoothing length (B = 1).
+    t_end : float or None
+        End time; None: the paper's stopping criterion.
+    operator : str, optional
+        Id of the viscous operator.
+    kernel : str, optional
+        Kernel id.
+
+    Returns
+    -------
+    Case
+    """
     return Case.make("channel-run", scene=scene, wall=wall, operator=operator, kernel=kernel,
                      h=float(f"{h:.15g}"), dx_over_h=DX_OVER_H,
                      t_end=None if t_end is None else float(t_end))
 
 
-def couette_cases(plan, walls=("gp-asm", "takeda", "gp-u0m"), kernel=KERNEL):
-    """Couette runs of `plan` for `walls`, every h of the solver ladder."""
+def couette_cases(plan, walls=("gp-asm", "takeda", "gp-u0m"), *, kernel=KERNEL):
+    """Couette runs of `plan` for `walls`, every h of the solver ladder.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report.
+    walls : sequence of str, optional
+        Wall model ids.
+    kernel : str, optional
+        Kernel id.
+
+    Returns
+    -------
+    list of Case
+    """
     s = solver_settings(plan.level)
     return [channel_case("couette", w, h, s["couette_t_end"], kernel=kernel)
             for w in walls for h in s["ladder"]]
 
 
 def couette_companion_cases(plan):
-    """The GP-ASM and Takeda Couette runs again with :data:`COMPANION_KERNEL` (not in the paper)."""
-    return couette_cases(plan, ("gp-asm", "takeda"), COMPANION_KERNEL)
+    """The GP-ASM and Takeda Couette runs again with :data:`COMPANION_KERNEL` (not in the paper).
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
+    return couette_cases(plan, ("gp-asm", "takeda"), kernel=COMPANION_KERNEL)
 
 
 def poiseuille_cases(plan, walls=("gp-asm", "gp-u0m", "takeda")):
-    """Poiseuille runs of `plan` for `walls` (Takeda: not in the paper, drawn for comparison)."""
+    """Poiseuille runs of `plan` for `walls` (Takeda: not in the paper, drawn for comparison).
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report.
+    walls : sequence of str, optional
+        Wall model ids.
+
+    Returns
+    -------
+    list of Case
+    """
     s = solver_settings(plan.level)
     return [channel_case("poiseuille", w, h, s["poiseuille_t_end"])
             for w in walls for h in s["ladder"]]
 
 
 def profile_cases(plan):
-    """The Poiseuille runs at h = PROFILE_H of Figure 11, ASM first."""
+    """The Poiseuille runs at h = PROFILE_H of Figure 11, ASM first.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
     return [channel_case("poiseuille", w, PROFILE_H, solver_settings(plan.level)["profile_t_end"])
             for w in ("gp-asm", "gp-u0m")]
 
 
 def solver_cases(plan) -> list[Case]:
-    """Every solver case of `plan`."""
+    """Every solver case of `plan`, each once.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
     return list(dict.fromkeys(couette_cases(plan) + couette_companion_cases(plan)
                               + poiseuille_cases(plan) + profile_cases(plan)))
 
 
 def initial_slope(t, dev) -> float:
-    """Least-squares slope of dev(t) over the first SLOPE_STEPS steps."""
+    """Least-squares slope of dev(t) over the first SLOPE_STEPS steps.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, from 0.
+    dev : array_like
+        E_k/E_k(0) - 1 at `t`.
+
+    Returns
+    -------
+    float
+    """
     t, dev = np.asarray(t[:SLOPE_STEPS + 1]), np.asarray(dev[:SLOPE_STEPS + 1])
     return float(np.polyfit(t, dev, 1)[0])
 

@@ -34,12 +34,34 @@ class ResultStore:
         self.dir = self.out / "results"
 
     def path(self, case: Case) -> Path:
-        """File of `case`'s result."""
+        """File of `case`'s result.
+
+        Parameters
+        ----------
+        case : Case
+            The case.
+
+        Returns
+        -------
+        Path
+            ``results/<key>.json`` under the report directory.
+        """
         return self.dir / f"{case.key}.json"
 
     def load(self, case: Case) -> dict | None:
         """The stored record ``{"case", "seconds", "result"}`` of `case`, or None.
 
+        Parameters
+        ----------
+        case : Case
+            The case.
+
+        Returns
+        -------
+        dict or None
+
+        Notes
+        -----
         A file that does not parse or whose identity differs from `case` (a hash
         collision, or a hand-edited file) counts as missing, so it is recomputed.
         """
@@ -52,7 +74,22 @@ class ResultStore:
         return record
 
     def save(self, case: Case, result: dict, seconds: float) -> dict:
-        """Write `case`'s result atomically; returns the record written."""
+        """Write `case`'s result atomically.
+
+        Parameters
+        ----------
+        case : Case
+            The case.
+        result : dict
+            Its JSON-serialisable result.
+        seconds : float
+            What computing it cost.
+
+        Returns
+        -------
+        dict
+            The record written, ``{"case", "seconds", "result"}``.
+        """
         record = {"case": case.identity(), "seconds": seconds, "result": result}
         atomic_write_text(self.path(case), json.dumps(record))
         return record
@@ -62,7 +99,22 @@ class ResultStore:
         return sum(1 for _ in self.dir.glob("*.json"))
 
     def write_index(self, cases, records: dict, settings: dict) -> Path:
-        """Write ``results.json``: the run's settings and, per case, key, file, kind, parameters, seconds."""
+        """Write ``results.json``: the run's settings and, per case, key, file, kind, parameters, seconds.
+
+        Parameters
+        ----------
+        cases : sequence of Case
+            Every case of the run, in order.
+        records : dict
+            Key -> stored record (see :meth:`load`) of the cases that have one.
+        settings : dict
+            The report's settings table.
+
+        Returns
+        -------
+        Path
+            The index file.
+        """
         index = {"settings": settings, "cases": [
             {"key": c.key, "file": f"results/{c.key}.json", "kind": c.kind, "params": c.p,
              "seconds": records[c.key]["seconds"] if c.key in records else None}
