@@ -4,8 +4,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..reports.cases import LEVELS
-from ..reports.reproduce import DEFAULT_OUT, reproduce
+from ..reports.cases import DEFAULT_OUT, LEVELS
 from ..reports.store import ResultStore
 
 __all__ = ["add_parser", "run"]
@@ -63,6 +62,8 @@ def run(args) -> int:
         case failed (the report is written and names it); 130 when interrupted (the
         finished cases are kept).
     """
+    from ..reports.reproduce import reproduce  # figures and solver: loaded only when it runs
+
     try:
         result = reproduce(args.out, level=args.level, ladder=args.ladder, jobs=args.jobs,
                            force=args.force, scheduler=args.scheduler, redraw=args.redraw,

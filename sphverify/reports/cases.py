@@ -26,7 +26,8 @@ from ..fields import FIELDS
 from ..operators import laplacian
 
 __all__ = ["Case", "CaseKind", "CASE_KINDS", "register_kind", "compute_case",
-           "profile_case", "slip_case", "continuous_cases", "q_grid", "Plan", "LEVELS", "SPACINGS"]
+           "profile_case", "slip_case", "continuous_cases", "q_grid", "Plan", "LEVELS", "SPACINGS",
+           "DEFAULT_OUT"]
 
 #: Spacings of the heights of a profile (:func:`q_grid`).
 SPACINGS = ("lin", "log")
@@ -286,6 +287,8 @@ class Plan:
     points: int
 
 
+#: The report directory of ``sphverify reproduce`` unless told.
+DEFAULT_OUT = "sphverify-report"
 #: The continuous study per level: the paper's ladder of halved h (full adds one halving).
 LEVELS = {
     "quick": Plan("quick", (0.1, 0.05, 0.025), 121),

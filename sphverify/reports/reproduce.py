@@ -22,7 +22,7 @@ from .._io import atomic_write_text, check_writable
 from .._validate import choice, flag
 from ..errors import InputError
 from . import figures as _fig
-from .cases import LEVELS, Plan
+from .cases import DEFAULT_OUT, LEVELS, Plan
 from .claims import FAILED, NOT_RUN, STATUSES, NotRun, Outcome, evaluate
 from .discrete_cases import GAP_H, gap_settings
 from .document import ClaimRow, FailureRow, FigureEntry, ReportData, TimingRow
@@ -35,7 +35,6 @@ from .studies import STUDIES
 
 __all__ = ["reproduce", "Reproduction", "DEFAULT_OUT", "CLAIMS"]
 
-DEFAULT_OUT = "sphverify-report"
 #: Every claim of the report, in the order of the paper.
 CLAIMS = tuple(c for s in STUDIES for c in s.claims)
 
