@@ -1,9 +1,9 @@
-"""Solver-level cases and claims (the paper's Figures 8-11), behind an availability check.
+"""Solver-level cases and claims (the paper's Figures 8-11).
 
-The channel solver (``sphverify.simulate``) is optional for the report:
-:func:`solver_available` says whether it can be imported, and without it every
-claim here is reported as ``not run (solver not available)``. The thresholds
-below are fixed in code, before any run, as for the continuous claims.
+The channel runs of ``sphverify.simulate``; a run that raises is reported as a
+failed case and its claims as ``failed`` (``reproduce --skip-solver`` leaves the
+whole study out: ``not run (solver skipped)``). The thresholds below are fixed in
+code, before any run, as for the continuous claims.
 
 Conventions: x-periodic channel 0 <= y <= B = 1, L = 2, MVT, kernel ``gaussian3``
 (the companion Couette runs: the untruncated ``gaussian``), dx/h = 0.5, started
@@ -13,15 +13,15 @@ exact solution gives dev = 0 to rounding.
 """
 from __future__ import annotations
 
-import importlib
-import importlib.util
-
 import numpy as np
 
+from .._validate import choice
+from ..solver.simulate import simulate
+from ..verification.convergence import observed_order
 from .cases import Case, CaseKind, register_kind
-from .claims import AGREES, DISAGREES, Claim, NotRun, Outcome
+from .claims import AGREES, DISAGREES, Claim, Outcome
 
-__all__ = ["solver_available", "solver_settings", "run_case", "solver_cases", "channel_case",
+__all__ = ["solver_settings", "run_case", "solver_cases", "channel_case",
            "couette_cases", "couette_companion_cases", "poiseuille_cases", "profile_cases",
            "initial_slope", "SOLVER_CLAIMS"]
 
@@ -57,20 +57,21 @@ _SETTINGS = {
 _MAX_SAMPLES = 2000
 
 
-def solver_available() -> bool:
-    """True if ``sphverify.solver.simulate`` exists and is callable (the solver may be absent)."""
-    if importlib.util.find_spec("sphverify.scenes") is None:
-        return False
-    try:
-        module = importlib.import_module("sphverify.solver.simulate")
-    except Exception:  # a half-written solver is "not available", not a crash of the report
-        return False
-    return callable(getattr(module, "simulate", None))
-
-
 def solver_settings(level: str) -> dict:
-    """The solver study of `level` (``"quick"`` or ``"full"``)."""
-    return _SETTINGS[level]
+    """The solver study of `level`.
+
+    Parameters
+    ----------
+    level : {"quick", "full"}
+        The report's level.
+
+    Returns
+    -------
+    dict
+        ``"ladder"`` (h values) and the end times ``"couette_t_end"``, ``"poiseuille_t_end"``,
+        ``"profile_t_end"`` (None: the paper's stopping criterion).
+    """
+    return _SETTINGS[choice("level", level, _SETTINGS)]
 
 
 def _thin(n: int) -> np.ndarray:
@@ -80,9 +81,19 @@ def _thin(n: int) -> np.ndarray:
 
 
 def run_case(p: dict) -> dict:
-    """One channel run; the JSON result keeps dev(t), the final profile and the run's cost."""
-    from ..solver.simulate import simulate
+    """One channel run; the JSON result keeps dev(t), the final profile and the run's cost.
 
+    Parameters
+    ----------
+    p : dict
+        The parameters of a ``channel-run`` case (:func:`channel_case`).
+
+    Returns
+    -------
+    dict
+        ``t``, ``dev`` (thinned to about 2000 samples, the first steps all kept), the final
+        ``y``, ``u``, ``u_exact``, and ``steps``, ``wall_time``.
+    """
     r = simulate(p["scene"], p["wall"], p["operator"], kernel=p["kernel"], h=p["h"],
                  dx_over_h=p["dx_over_h"], start="steady", t_end=p["t_end"])
     e = np.asarray(r.kinetic_energy, dtype=float)
@@ -96,56 +107,132 @@ def run_case(p: dict) -> dict:
 register_kind(CaseKind("channel-run", run_case))
 
 
-def channel_case(scene, wall, h, t_end, operator="mvt", kernel=KERNEL) -> Case:
-    """A ``channel-run`` case (kernel: the paper's ``gaussian3`` unless told)."""
+def channel_case(scene, wall, h, t_end, *, operator="mvt", kernel=KERNEL) -> Case:
+    """A ``channel-run`` case (kernel: the paper's ``gaussian3`` unless told), at dx/h = DX_OVER_H.
+
+    Parameters
+    ----------
+    scene, wall : str
+        Ids of the scene and the wall model.
+    h : float
+        Smoothing length (B = 1).
+    t_end : float or None
+        End time; None: the paper's stopping criterion.
+    operator : str, optional
+        Id of the viscous operator.
+    kernel : str, optional
+        Kernel id.
+
+    Returns
+    -------
+    Case
+    """
     return Case.make("channel-run", scene=scene, wall=wall, operator=operator, kernel=kernel,
                      h=float(f"{h:.15g}"), dx_over_h=DX_OVER_H,
                      t_end=None if t_end is None else float(t_end))
 
 
-def couette_cases(plan, walls=("gp-asm", "takeda", "gp-u0m"), kernel=KERNEL):
-    """Couette runs of `plan` for `walls`, every h of the solver ladder."""
+def couette_cases(plan, walls=("gp-asm", "takeda", "gp-u0m"), *, kernel=KERNEL):
+    """Couette runs of `plan` for `walls`, every h of the solver ladder.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report.
+    walls : sequence of str, optional
+        Wall model ids.
+    kernel : str, optional
+        Kernel id.
+
+    Returns
+    -------
+    list of Case
+    """
     s = solver_settings(plan.level)
     return [channel_case("couette", w, h, s["couette_t_end"], kernel=kernel)
             for w in walls for h in s["ladder"]]
 
 
 def couette_companion_cases(plan):
-    """The GP-ASM and Takeda Couette runs again with :data:`COMPANION_KERNEL` (not in the paper)."""
-    return couette_cases(plan, ("gp-asm", "takeda"), COMPANION_KERNEL)
+    """The GP-ASM and Takeda Couette runs again with :data:`COMPANION_KERNEL` (not in the paper).
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
+    return couette_cases(plan, ("gp-asm", "takeda"), kernel=COMPANION_KERNEL)
 
 
 def poiseuille_cases(plan, walls=("gp-asm", "gp-u0m", "takeda")):
-    """Poiseuille runs of `plan` for `walls` (Takeda: not in the paper, drawn for comparison)."""
+    """Poiseuille runs of `plan` for `walls` (Takeda: not in the paper, drawn for comparison).
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report.
+    walls : sequence of str, optional
+        Wall model ids.
+
+    Returns
+    -------
+    list of Case
+    """
     s = solver_settings(plan.level)
     return [channel_case("poiseuille", w, h, s["poiseuille_t_end"])
             for w in walls for h in s["ladder"]]
 
 
 def profile_cases(plan):
-    """The Poiseuille runs at h = PROFILE_H of Figure 11, ASM first."""
+    """The Poiseuille runs at h = PROFILE_H of Figure 11, ASM first.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
     return [channel_case("poiseuille", w, PROFILE_H, solver_settings(plan.level)["profile_t_end"])
             for w in ("gp-asm", "gp-u0m")]
 
 
 def solver_cases(plan) -> list[Case]:
-    """Every solver case of `plan` (empty list if the solver is not available)."""
-    if not solver_available():
-        return []
+    """Every solver case of `plan`, each once.
+
+    Parameters
+    ----------
+    plan : Plan
+        The resolution of the report (its ``level`` selects :func:`solver_settings`).
+
+    Returns
+    -------
+    list of Case
+    """
     return list(dict.fromkeys(couette_cases(plan) + couette_companion_cases(plan)
                               + poiseuille_cases(plan) + profile_cases(plan)))
 
 
-def _guard(decide):
-    def wrapped(get, plan):
-        if not solver_available():
-            raise NotRun("solver not available")
-        return decide(get, plan)
-    return wrapped
-
-
 def initial_slope(t, dev) -> float:
-    """Least-squares slope of dev(t) over the first SLOPE_STEPS steps."""
+    """Least-squares slope of dev(t) over the first SLOPE_STEPS steps.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, from 0.
+    dev : array_like
+        E_k/E_k(0) - 1 at `t`.
+
+    Returns
+    -------
+    float
+    """
     t, dev = np.asarray(t[:SLOPE_STEPS + 1]), np.asarray(dev[:SLOPE_STEPS + 1])
     return float(np.polyfit(t, dev, 1)[0])
 
@@ -171,8 +258,6 @@ def _couette_exact_with(cases_of):
 
 
 def _couette_slope(get, plan):
-    from ..verification.convergence import observed_order
-
     cases = couette_cases(plan, ("gp-u0m",))
     h = np.array([c.p["h"] for c in cases])
     slopes = np.array([initial_slope(get(c)["t"], get(c)["dev"]) for c in cases])
@@ -210,7 +295,7 @@ SOLVER_CLAIMS = (
           "Couette flow: GP-ASM and Takeda accept the exact (linear) solution exactly.",
           lambda: f"max_t |E_k/E_k(0) − 1| ≤ {COUETTE_EXACT_TOL:g}, every h (MVT)",
           "solver", "couette_energy.png", _asm_takeda_couette,
-          _guard(_couette_exact_with(_asm_takeda_couette)), "V.D2, V.D3"),
+          _couette_exact_with(_asm_takeda_couette), "V.D2, V.D3"),
     Claim("couette-asm-takeda-exact-gaussian",
           "Companion (not in the paper): with the untruncated Gaussian, GP-ASM and Takeda accept "
           "Couette exactly; the gaussian3 loss is its dW/dq jump at q = 3, crossed once the "
@@ -218,25 +303,25 @@ SOLVER_CLAIMS = (
           lambda: (f"max_t |E_k/E_k(0) − 1| ≤ {COUETTE_EXACT_TOL:g}, every h (MVT, kernel "
                    f"{COMPANION_KERNEL})"),
           "solver", "couette_energy.png", couette_companion_cases,
-          _guard(_couette_exact_with(couette_companion_cases)), "V.D2 (companion)"),
+          _couette_exact_with(couette_companion_cases), "V.D2 (companion)"),
     Claim("couette-u0m-finite-slope",
           "Couette flow: GP-U0M loses energy with a finite initial slope that does not vanish "
           "with h.",
           lambda: (f"slope of E_k/E_k(0) over the first {SLOPE_STEPS} steps < 0 at every h and "
                    f"p in |slope| ~ h^p ≤ {SLOPE_EXPONENT_MAX:g}"),
           "solver", "couette_energy.png", lambda plan: couette_cases(plan, ("gp-u0m",)),
-          _guard(_couette_slope), "V.D2, Fig. 8"),
+          _couette_slope, "V.D2, Fig. 8"),
     Claim("poiseuille-asm-smaller",
           "Poiseuille flow: the ASM energy deviation is about ten times smaller than U0M's, "
           "and both shrink with h.",
           lambda: (f"|dev(t_end)| U0M/ASM ≥ {ASM_RATIO_MIN:g} at every h, and finest < coarsest "
                    "for both"),
           "solver", "poiseuille_energy.png", lambda plan: poiseuille_cases(plan, ("gp-asm", "gp-u0m")),
-          _guard(_poiseuille_ratio),
+          _poiseuille_ratio,
           "V.E2, Figs. 9-10"),
     Claim("poiseuille-asm-profile",
           f"Poiseuille flow: the ASM velocity error is negligible at h = {PROFILE_H:g}, dx/h = 0.5.",
           lambda: f"max|u − u_exact| / max u_exact ≤ {PROFILE_TOL:g}",
-          "solver", "poiseuille_profile.png", profile_cases, _guard(_poiseuille_profile),
+          "solver", "poiseuille_profile.png", profile_cases, _poiseuille_profile,
           "V.E2, Fig. 11"),
 )
