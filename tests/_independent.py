@@ -36,7 +36,7 @@ def bulk_symbol_bound(op, kernel_id, ratio, kx_only=None, n_k=121):
     r = np.hypot(m * dx, n * dx)
     keep = (m * m + n * n > 0) & (r < k.support * h * (1 - 1e-10))
     m, n, r = m[keep], n[keep], r[keep]
-    w = k.f(r, h) * (1.0 if op == "mvt" else (m * dx) ** 2 / r**2)
+    w = k.dwds_over_s(r, h) * (1.0 if op == "mvt" else (m * dx) ** 2 / r**2)
     c = 2.0 if op == "mvt" else 8.0
     kk = np.linspace(0, np.pi / dx, n_k)
     kxs = kk if kx_only is None else [kx_only]

@@ -20,7 +20,7 @@ class Kernel:
     Subclasses set ``id``, ``label`` (display name), ``support`` (radius in units of h, ``inf`` when
     unbounded), ``breakpoints`` (radii in units of h where ``w`` changes its
     polynomial piece, support edge excluded), ``sigma`` (dict d -> sigma_d)
-    and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_q``
+    and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_over_q``
     (the last is w'(q)/q, finite at q = 0). The support is open: w = w' = 0
     for q >= support, so a pair exactly at the edge does not interact.
     ``code`` is the private integer that compiled loops branch on.
@@ -54,7 +54,7 @@ class Kernel:
 
     def shape_derivative_over_q(self, q):
         """w'(q) / q, finite at q = 0."""
-        return self._map(self._dw_q, q)
+        return self._map(self._dw_over_q, q)
 
     @staticmethod
     def _map(fn, q):
@@ -81,8 +81,18 @@ class Kernel:
         h = positive("h", h)
         return self.norm(dim) / h ** (dim + 1) * self.shape_derivative(np.asarray(s, dtype=float) / h)
 
-    def f(self, s, h, dim: int = 2):
-        """(1/s) dW/ds, the radial factor of both viscous operators (negative)."""
+    def dwds_over_s(self, s, h, dim: int = 2):
+        """(1/s) dW/ds(s, h), the radial factor of both viscous operators (negative); shape of `s`.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances >= 0, in the units of `h`.
+        h : float
+            Smoothing length, > 0.
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
         h = positive("h", h)
         return self.norm(dim) / h ** (dim + 2) * self.shape_derivative_over_q(np.asarray(s, dtype=float) / h)
 

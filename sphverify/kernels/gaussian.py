@@ -22,7 +22,7 @@ def gaussian_dw(q):
 
 
 @njit(error_model="numpy")
-def gaussian_dw_q_sq(q2):
+def gaussian_dw_over_q_sq(q2):
     """w'(q)/q = -2 e^{-q^2} of the Gaussian as a function of q^2 (for loops that have r^2, not r).
 
     Uses the vectorisable ``fast_exp`` (within 1 ulp of exp), so that a loop of
@@ -32,8 +32,8 @@ def gaussian_dw_q_sq(q2):
 
 
 @njit(error_model="numpy")
-def gaussian_dw_q(q):
-    return gaussian_dw_q_sq(q * q)
+def gaussian_dw_over_q(q):
+    return gaussian_dw_over_q_sq(q * q)
 
 
 @njit(error_model="numpy")
@@ -47,8 +47,8 @@ def gaussian3_dw(q):
 
 
 @njit(error_model="numpy")
-def gaussian3_dw_q(q):
-    return gaussian_dw_q_sq(q * q) if q < 3.0 else 0.0
+def gaussian3_dw_over_q(q):
+    return gaussian_dw_over_q_sq(q * q) if q < 3.0 else 0.0
 
 
 class Gaussian(Kernel):
@@ -63,7 +63,7 @@ class Gaussian(Kernel):
     breakpoints = ()
     sigma = {1: 1.0 / math.sqrt(math.pi), 2: 1.0 / math.pi, 3: math.pi ** -1.5}
     code = 0
-    _w, _dw, _dw_q = staticmethod(gaussian_w), staticmethod(gaussian_dw), staticmethod(gaussian_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(gaussian_w), staticmethod(gaussian_dw), staticmethod(gaussian_dw_over_q)
     quadrature_radius = 9.0          # e^{-81} q^7 < 1e-28
     quadrature_breaks = tuple(float(q) for q in range(1, 9))
 
@@ -89,5 +89,5 @@ class Gaussian3(Kernel):
         3: 1.0 / (math.pi**1.5 * math.erf(3.0) - 42.0 * math.pi * _E9),
     }
     code = 1
-    _w, _dw, _dw_q = staticmethod(gaussian3_w), staticmethod(gaussian3_dw), staticmethod(gaussian3_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(gaussian3_w), staticmethod(gaussian3_dw), staticmethod(gaussian3_dw_over_q)
     quadrature_breaks = (1.0, 2.0)   # splits for accuracy; w is one smooth piece

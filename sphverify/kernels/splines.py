@@ -29,7 +29,7 @@ def cubic_dw(q):
 
 
 @njit(error_model="numpy")
-def cubic_dw_q(q):
+def cubic_dw_over_q(q):
     if q < 1.0:
         return -3.0 + 2.25 * q
     if q < 2.0:
@@ -64,7 +64,7 @@ def quintic_dw(q):
 
 
 @njit(error_model="numpy")
-def quintic_dw_q(q):
+def quintic_dw_over_q(q):
     # inner piece divided by q analytically, so the value at q = 0 is exact
     if q < 1.0:
         return -120.0 + q * q * (120.0 - 50.0 * q)
@@ -84,7 +84,7 @@ class CubicSpline(Kernel):
     breakpoints = (1.0,)
     sigma = {1: 2.0 / 3.0, 2: 10.0 / (7.0 * math.pi), 3: 1.0 / math.pi}
     code = 4
-    _w, _dw, _dw_q = staticmethod(cubic_w), staticmethod(cubic_dw), staticmethod(cubic_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(cubic_w), staticmethod(cubic_dw), staticmethod(cubic_dw_over_q)
 
 
 class QuinticSpline(Kernel):
@@ -99,4 +99,4 @@ class QuinticSpline(Kernel):
     breakpoints = (1.0, 2.0)
     sigma = {1: 1.0 / 120.0, 2: 7.0 / (478.0 * math.pi), 3: 1.0 / (120.0 * math.pi)}
     code = 5
-    _w, _dw, _dw_q = staticmethod(quintic_w), staticmethod(quintic_dw), staticmethod(quintic_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(quintic_w), staticmethod(quintic_dw), staticmethod(quintic_dw_over_q)

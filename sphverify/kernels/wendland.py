@@ -17,7 +17,7 @@ def wendland_c2_w(q):
 
 
 @njit(error_model="numpy")
-def wendland_c2_dw_q(q):
+def wendland_c2_dw_over_q(q):
     # w' = -5 q (1 - q/2)^3
     if q >= 2.0:
         return 0.0
@@ -27,7 +27,7 @@ def wendland_c2_dw_q(q):
 
 @njit(error_model="numpy")
 def wendland_c2_dw(q):
-    return q * wendland_c2_dw_q(q)
+    return q * wendland_c2_dw_over_q(q)
 
 
 @njit(error_model="numpy")
@@ -39,7 +39,7 @@ def wendland_c4_w(q):
 
 
 @njit(error_model="numpy")
-def wendland_c4_dw_q(q):
+def wendland_c4_dw_over_q(q):
     # w' = -7 q (1 - q/2)^5 (5 q + 2)
     if q >= 2.0:
         return 0.0
@@ -49,7 +49,7 @@ def wendland_c4_dw_q(q):
 
 @njit(error_model="numpy")
 def wendland_c4_dw(q):
-    return q * wendland_c4_dw_q(q)
+    return q * wendland_c4_dw_over_q(q)
 
 
 class WendlandC2(Kernel):
@@ -65,7 +65,7 @@ class WendlandC2(Kernel):
     breakpoints = ()
     sigma = {1: 0.75, 2: 7.0 / (4.0 * math.pi), 3: 21.0 / (16.0 * math.pi)}
     code = 2
-    _w, _dw, _dw_q = staticmethod(wendland_c2_w), staticmethod(wendland_c2_dw), staticmethod(wendland_c2_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(wendland_c2_w), staticmethod(wendland_c2_dw), staticmethod(wendland_c2_dw_over_q)
 
 
 class WendlandC4(Kernel):
@@ -81,4 +81,4 @@ class WendlandC4(Kernel):
     breakpoints = ()
     sigma = {1: 9.0 / 32.0, 2: 3.0 / (4.0 * math.pi), 3: 165.0 / (256.0 * math.pi)}
     code = 3
-    _w, _dw, _dw_q = staticmethod(wendland_c4_w), staticmethod(wendland_c4_dw), staticmethod(wendland_c4_dw_q)
+    _w, _dw, _dw_over_q = staticmethod(wendland_c4_w), staticmethod(wendland_c4_dw), staticmethod(wendland_c4_dw_over_q)

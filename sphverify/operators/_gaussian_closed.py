@@ -42,13 +42,13 @@ def _J(a: np.ndarray, kmax: int) -> np.ndarray:
     return J
 
 
-def _T(op_code: int, y: np.ndarray, h: float, kmax: int) -> np.ndarray:
+def _T(operator_code: int, y: np.ndarray, h: float, kmax: int) -> np.ndarray:
     """T_k(y) = integral_y^inf t^k A(t) dt for k = 0..kmax."""
     a = y / h
     J = _J(a, kmax + 2)
     k = np.arange(kmax + 1)[:, None]
     hk = h ** (k - 2.0)
-    if op_code == 0:
+    if operator_code == 0:
         return -2.0 * hk / _SQRT_PI * J[: kmax + 1]
     n = k + 1  # E_{k+1}
     E = 2.0 * J[2 : kmax + 3] / (_SQRT_PI * (n + 1)) - a ** (n + 1) * erfc(a) / (n + 1)
@@ -65,12 +65,12 @@ def taylor_coefficients(poly: np.ndarray, y: np.ndarray) -> np.ndarray:
     return out
 
 
-def gaussian_closed(op_code: int, poly: np.ndarray, wall_poly: np.ndarray, y: np.ndarray,
+def gaussian_closed(operator_code: int, poly: np.ndarray, wall_poly: np.ndarray, y: np.ndarray,
                     h: float, prefactor: float) -> np.ndarray:
     """L(y) for the Gaussian; `wall_poly` has shape (nb, y.size): b_j per evaluation point."""
     deg = max(poly.size, wall_poly.shape[0]) - 1
-    T = _T(op_code, y, h, deg)
-    T0 = _T(op_code, np.zeros(1), h, deg)[:, 0]
+    T = _T(operator_code, y, h, deg)
+    T0 = _T(operator_code, np.zeros(1), h, deg)[:, 0]
     sign = (-1.0) ** np.arange(deg + 1)
     N = sign[:, None] * T
     m = (1.0 + sign) * T0

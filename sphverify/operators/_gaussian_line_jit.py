@@ -27,16 +27,16 @@ _SQRT_PI = math.sqrt(math.pi)
 
 
 @njit(error_model="numpy")
-def line_weight(code_op, eta, h):
+def line_weight(operator_code, eta, h):
     """A(eta) of the operator for the Gaussian, in 2D."""
     q = abs(eta) / h
-    if code_op == oj.MVT:
+    if operator_code == oj.MVT:
         return -2.0 / (_SQRT_PI * h**3) * math.exp(-q * q)
     return -2.0 / (math.pi * h**4) * (_SQRT_PI * h * math.exp(-q * q) - math.pi * abs(eta) * math.erfc(q))
 
 
 @njit(error_model="numpy")
-def _segment(code_op, code_w, poly, amp, wav, phase, y, h, Uw, m, lo, hi, xr, wr, wall_side):
+def _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, lo, hi, xr, wr, wall_side):
     """Integral over eta in [lo, hi], split into pieces of width <= h."""
     if hi <= lo:
         return 0.0
@@ -49,24 +49,24 @@ def _segment(code_op, code_w, poly, amp, wav, phase, y, h, Uw, m, lo, hi, xr, wr
             eta = a + 0.5 * width * (xr[i] + 1.0)
             yp = y + eta
             if wall_side:
-                dev = wj.deficit(code_w, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
+                dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
             else:
                 dev = fj.difference(poly, amp, wav, phase, y, yp)
-            acc += 0.5 * width * wr[i] * dev * line_weight(code_op, eta, h)
+            acc += 0.5 * width * wr[i] * dev * line_weight(operator_code, eta, h)
     return acc
 
 
 @njit(error_model="numpy")
-def line_profile(ys, h, cut_q, code_op, code_w, poly, amp, wav, phase, Uw, xr, wr, out):
+def line_profile(ys, h, cut_q, operator_code, wall_code, poly, amp, wav, phase, Uw, xr, wr, out):
     cut = cut_q * h
     for j in range(ys.size):
         y = ys[j]
-        m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if code_w == wj.TAKEDA else 0.0
-        acc = _segment(code_op, code_w, poly, amp, wav, phase, y, h, Uw, m,
+        m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if wall_code == wj.TAKEDA else 0.0
+        acc = _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
                        max(-y, -cut), 0.0, xr, wr, False)
-        acc += _segment(code_op, code_w, poly, amp, wav, phase, y, h, Uw, m,
+        acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
                         0.0, cut, xr, wr, False)
         if y < cut:
-            acc += _segment(code_op, code_w, poly, amp, wav, phase, y, h, Uw, m,
+            acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
                             -cut, -y, xr, wr, True)
-        out[j] = oj.prefactor(code_op, 2) * acc
+        out[j] = oj.prefactor(operator_code, 2) * acc

@@ -14,11 +14,12 @@ MVT, MCGVT = 0, 1
 
 
 @njit(error_model="numpy")
-def prefactor(code, dim):
-    return 2.0 if code == MVT else 2.0 * (dim + 2)
+def prefactor(operator_code, dim):
+    """c of the operator in `dim` dimensions: 2 (MVT), 2 (dim + 2) (MCGVT)."""
+    return 2.0 if operator_code == MVT else 2.0 * (dim + 2)
 
 
 @njit(error_model="numpy")
-def direction_weight(code, ex):
+def direction_weight(operator_code, ex):
     """g(e) for the x-component; ``ex`` is the x-component of the unit separation."""
-    return 1.0 if code == MVT else ex * ex
+    return 1.0 if operator_code == MVT else ex * ex

@@ -14,15 +14,38 @@ import numpy as np
 from numba import njit
 
 from ..fields import _jit as fj
-from ..kernels._jit import dw_q
+from ..kernels._jit import shape_derivative_over_q
 from ..walls import _jit as wj
 from . import _jit as oj
 
-_GRADE = 4.0
+#: Ratio of consecutive piece ends of the graded t-pieces next to t = 0 (:func:`graded_edges`).
+GRADE = 4.0
 
 
 @njit(error_model="numpy")
-def _arc(code_op, code_w, poly, amp, wav, phase, y, s, Uw, m, lo, hi, xa, wa, wall_side):
+def graded_edges(a, T, breaks, unit):
+    """Sorted ends of the t-pieces on (0, T], t = sqrt(s^2 - a^2): T, each breakpoint circle, a graded start.
+
+    A breakpoint radius ``breaks[i] * unit`` > a ends a piece at its t; from t = a the ends grow by
+    GRADE (a, GRADE a, ... < T), because the integrand in t has a branch point (or a pole) at
+    t = +-i a, close to the real axis when a is small. Shared by the polar quadrature and
+    ``takeda_kappa``.
+    """
+    edges = [T]
+    for ib in range(breaks.size):
+        b = breaks[ib] * unit
+        if b > a:
+            edges.append(math.sqrt((b - a) * (b + a)))
+    if a > 0.0:
+        g = a
+        while g < T:
+            edges.append(g)
+            g *= GRADE
+    return np.sort(np.array(edges))
+
+
+@njit(error_model="numpy")
+def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, lo, hi, xa, wa, wall_side):
     half = 0.5 * (hi - lo)
     if half <= 0.0:
         return 0.0
@@ -33,18 +56,18 @@ def _arc(code_op, code_w, poly, amp, wav, phase, y, s, Uw, m, lo, hi, xa, wa, wa
         yp = y + s * math.sin(th)
         if wall_side:
             # a node may round to yp >= 0 on an arc that ends at the wall
-            dev = wj.deficit(code_w, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
+            dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
         else:
             dev = fj.difference(poly, amp, wav, phase, y, yp)
-        acc += wa[k] * dev * oj.direction_weight(code_op, math.cos(th))
+        acc += wa[k] * dev * oj.direction_weight(operator_code, math.cos(th))
     return acc * half
 
 
 @njit(error_model="numpy")
-def polar_point(y, h, radius_q, breaks_q, code_k, code_op, code_w, poly, amp, wav, phase, Uw,
+def polar_point(y, h, radius_q, breaks_q, kernel_code, operator_code, wall_code, poly, amp, wav, phase, Uw,
                 xr, wr, xa, wa):
     """Integral of (f(y) - u~) g(e) w'(q)/q over the plane, before the factor c sigma / h^4."""
-    m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if code_w == wj.TAKEDA else 0.0
+    m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if wall_code == wj.TAKEDA else 0.0
     R = radius_q * h
     hp = 0.5 * math.pi
     total = 0.0
@@ -58,25 +81,15 @@ def polar_point(y, h, radius_q, breaks_q, code_k, code_op, code_w, poly, amp, wa
         if b > a:
             for i in range(xr.size):
                 s = a + 0.5 * (b - a) * (xr[i] + 1.0)
-                phi = _arc(code_op, code_w, poly, amp, wav, phase, y, s, Uw, m,
+                phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
                            -hp, hp, xa, wa, False)
-                total += 0.5 * (b - a) * wr[i] * s * dw_q(code_k, s / h) * phi
+                total += 0.5 * (b - a) * wr[i] * s * shape_derivative_over_q(kernel_code, s / h) * phi
             a = b
     if y >= R:
         return total
     # annulus y < s < R in t = sqrt(s^2 - y^2)
     T = math.sqrt(R * R - y * y)
-    edges = [T]
-    for ib in range(nb):
-        bh = breaks_q[ib] * h
-        if bh > y:
-            edges.append(math.sqrt(bh * bh - y * y))
-    if y > 0.0:
-        g = y
-        while g < T:
-            edges.append(g)
-            g *= _GRADE
-    e = np.sort(np.array(edges))
+    e = graded_edges(y, T, breaks_q, h)
     a = 0.0
     for ie in range(e.size):
         b = e[ie]
@@ -85,19 +98,19 @@ def polar_point(y, h, radius_q, breaks_q, code_k, code_op, code_w, poly, amp, wa
                 t = a + 0.5 * (b - a) * (xr[i] + 1.0)
                 s = math.sqrt(y * y + t * t)
                 th0 = math.atan2(y, t)
-                phi = _arc(code_op, code_w, poly, amp, wav, phase, y, s, Uw, m,
+                phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
                            -hp, -th0, xa, wa, True)
-                phi += _arc(code_op, code_w, poly, amp, wav, phase, y, s, Uw, m,
+                phi += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
                             -th0, hp, xa, wa, False)
                 # s ds = t dt
-                total += 0.5 * (b - a) * wr[i] * t * dw_q(code_k, s / h) * phi
+                total += 0.5 * (b - a) * wr[i] * t * shape_derivative_over_q(kernel_code, s / h) * phi
             a = b
     return total
 
 
 @njit(error_model="numpy")
-def polar_profile(ys, h, radius_q, breaks_q, code_k, code_op, code_w, poly, amp, wav, phase, Uw,
+def polar_profile(ys, h, radius_q, breaks_q, kernel_code, operator_code, wall_code, poly, amp, wav, phase, Uw,
                   xr, wr, xa, wa, scale, out):
     for i in range(ys.size):
-        out[i] = scale * polar_point(ys[i], h, radius_q, breaks_q, code_k, code_op, code_w,
+        out[i] = scale * polar_point(ys[i], h, radius_q, breaks_q, kernel_code, operator_code, wall_code,
                                      poly, amp, wav, phase, Uw, xr, wr, xa, wa)

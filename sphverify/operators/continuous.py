@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import math
 import warnings
-from functools import lru_cache
 
 import numpy as np
 
-from .._validate import SCALE_RANGE, check_finite_result, finite, nonnegative_array, scale
+from .._validate import SCALE_RANGE, check_finite_result, choice, finite, nonnegative_array, scale
 from ..errors import InputError, SphverifyWarning
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
@@ -16,6 +15,7 @@ from . import OPERATORS
 from ._gaussian_closed import gaussian_closed
 from ._gaussian_line_jit import line_profile
 from ._polar_jit import polar_profile
+from ._quadrature import gauss_legendre, tolerance
 
 __all__ = ["laplacian", "METHODS"]
 
@@ -33,11 +33,6 @@ _CALIBRATED = {
 }
 
 
-@lru_cache(maxsize=None)
-def _nodes(n: int):
-    return np.polynomial.legendre.leggauss(n)
-
-
 def _calibrated_order(path: str, tol: float) -> int:
     for t, n in _CALIBRATED[path]:
         if tol >= t:
@@ -52,15 +47,15 @@ def _gaussian_cut(tol: float) -> float:
 
 def _line(field, wall, op, h, y, Uw, order, tol):
     out = np.empty(y.size)
-    xr, wr = _nodes(order)
+    xr, wr = gauss_legendre(order)
     line_profile(y, h, _gaussian_cut(tol), op.code, wall.code, *field.parts, Uw, xr, wr, out)
     return out
 
 
 def _polar(field, wall, op, kern, h, y, Uw, order, tol):
     out = np.empty(y.size)
-    xr, wr = _nodes(order)
-    xa, wa = _nodes(max(order, int(round(1.5 * order))))
+    xr, wr = gauss_legendre(order)
+    xa, wa = gauss_legendre(max(order, int(round(1.5 * order))))
     # factor 2: the integrand is even in x', so only theta in [-pi/2, pi/2] is integrated
     scale = 2.0 * op.prefactor(2) * kern.norm(2) / h**4
     polar_profile(y, h, kern.quadrature_radius, np.asarray(kern.quadrature_breaks, float),
@@ -197,11 +192,8 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     if ya.size and ya.max() > SCALE_RANGE[1]:
         raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
                          f"got {ya.max()!r}")
-    if not isinstance(method, str) or method not in METHODS:
-        raise InputError(f"unknown method {method!r} for `method`; valid: {', '.join(METHODS)}")
-    tol = finite("tol", tol)
-    if not 0.0 < tol < 1.0:
-        raise InputError(f"`tol` must be in (0, 1), got {tol!r}")
+    choice("method", method, METHODS)
+    tol = tolerance(tol)
     if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
                               or not 2 <= order <= 256):
         raise InputError(f"`order` must be an integer in [2, 256], got {order!r}")

@@ -7,7 +7,7 @@ For fluid particle a with neighbours b (fluid or wall sources) of volume V,
 
 with c and g from ``sphverify.operators._jit`` (MVT: c = 2, g = 1; MCGVT:
 c = 8, g = e_x^2) and (1/r) dW/dr = sigma_2 / h^4 * w'(q)/q from the kernel's
-compiled ``dw_q``. With eta2 = 0 this is the lattice quadrature of the
+compiled ``shape_derivative_over_q``. With eta2 = 0 this is the lattice quadrature of the
 continuous operator of ``sphverify.laplacian``; eta2 = 0.01 h^2 is the
 regularisation of Morris, Fox & Zhu (1997), J. Comput. Phys. 136:214, in
 their viscous term (applied here to both operators).
@@ -22,8 +22,8 @@ import math
 import numpy as np
 from numba import njit, uint64
 
-from ..kernels._jit import dw_q
-from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_q_sq
+from ..kernels._jit import shape_derivative_over_q
+from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_over_q_sq
 from ..operators._jit import MVT, direction_weight
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
@@ -54,7 +54,7 @@ def radial_weight(ocode, dxp, r2, eta2):
 @njit(error_model="numpy")
 def pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2):
     """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0."""
-    return fscale * dw_q(kcode, math.sqrt(r2) / h) * radial_weight(ocode, dxp, r2, eta2)
+    return fscale * shape_derivative_over_q(kcode, math.sqrt(r2) / h) * radial_weight(ocode, dxp, r2, eta2)
 
 
 @njit(error_model="numpy")
@@ -64,7 +64,7 @@ def gaussian_pair_weight(ocode, dxp, r2, inv_h2, fscale, eta2, plain):
     No square root (none at all with ``plain``: MVT with eta2 = 0, where
     :func:`radial_weight` is exactly 1) and no branch, so that a loop of calls vectorises.
     """
-    w = fscale * gaussian_dw_q_sq(r2 * inv_h2)
+    w = fscale * gaussian_dw_over_q_sq(r2 * inv_h2)
     return w if plain else w * radial_weight(ocode, dxp, r2, eta2)
 
 

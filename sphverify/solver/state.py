@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..walls.takeda_integral import takeda_row_coefficients
+from .takeda_rows import takeda_row_coefficients
 from ._rows_jit import row_laplacian, run_rows
 
 __all__ = ["ParticleState", "RowState", "SOLVERS", "TAKEDA_FORMS"]

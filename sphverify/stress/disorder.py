@@ -2,7 +2,7 @@ r"""Stress tests of the wall models: disordered particles and few neighbours.
 
 The seed paper leaves "disordered particle configurations and limited number
 of neighbours" for future work. Both studies evaluate the discrete SPH
-Laplacian of ``sphverify.solver.scatter`` on particle arrangements in the
+Laplacian of ``sphverify.solver.scattered`` on particle arrangements in the
 x-periodic channel (walls at y = 0 and y = B = 1, period L = 2):
 
 - ``lattice``: the lattice ((i + 1/2) dx - L/2, (j + 1/2) dx) with seeded
@@ -16,7 +16,7 @@ x-periodic channel (walls at y = 0 and y = B = 1, period L = 2):
 FFP particles stay on their lattice rows unless ``ffp_disorder=True`` (then
 they are displaced by the same rule, redrawn so that they stay beyond their
 wall). Volumes: ``"kernel-sum"`` V_a = 1/sum_b W(r_ab, h) over fluid and wall
-sources, or ``"lattice"`` dx^2 (see ``sphverify.solver.scatter``).
+sources, or ``"lattice"`` dx^2 (see ``sphverify.solver.scattered``).
 
 Errors. For the manufactured fields (``linear`` f = y, ``quadratic`` y^2/2;
 exact Laplacians 0 and 1; walls at f(0) and f(B)) the error of particle a is
@@ -28,7 +28,7 @@ case); ``bulk`` = particles at least one interaction radius
 max |e_a| over the set, L2 the root mean square over the set. Poiseuille
 (``PoiseuilleScene``: nu = 1/sqrt(80), G = 1, B = 1): the steady state of the
 frozen arrangement, :math:`\nu L u + G = 0` solved directly (the operator's
-sparse matrix, ``ScatterChannel.matrix``, and ``scipy.sparse.linalg.spsolve``).
+sparse matrix, ``ScatteredChannel.matrix``, and ``scipy.sparse.linalg.spsolve``).
 
 Returned dict (JSON-serialisable; every row flat)::
 
@@ -83,10 +83,10 @@ from ..errors import InputError
 from ..fields import FIELDS
 from ..kernels import KERNELS
 from ..scenes.poiseuille import PoiseuilleScene
-from ..solver._scatter_jit import neighbour_pairs, shifting_step
+from ..solver._scattered_jit import neighbour_pairs, shifting_step
 from ..solver._walls_jit import build_sources
 from ..solver.lattice import Lattice
-from ..solver.scatter import VOLUMES, ScatterChannel
+from ..solver.scattered import VOLUMES, ScatteredChannel
 from ..walls._jit import GP_U0M
 
 __all__ = ["LEVELS", "disorder_study", "few_neighbours_study", "perturbed_lattice", "perturb",
@@ -215,7 +215,7 @@ def _norms(e):
     return float(np.max(np.abs(e))), float(np.sqrt(np.mean(e * e)))
 
 
-def field_errors(sc: ScatterChannel, field) -> dict:
+def field_errors(sc: ScatteredChannel, field) -> dict:
     r"""Errors of (L f)_a - f''(y_a) over the wall layer (y < h), the bulk, and the bulk reference.
 
     The *reference* is the bulk error of the wall's local Taylor field
@@ -248,7 +248,7 @@ def field_errors(sc: ScatterChannel, field) -> dict:
             "error_ref_linf": rl, "error_ref_l2": r2}
 
 
-def poiseuille_steady(sc: ScatterChannel, scene=None):
+def poiseuille_steady(sc: ScatteredChannel, scene=None):
     r"""Steady state of :math:`\nu L u + G = 0` on the frozen arrangement, by a sparse direct solve.
 
     Returns ``(u, metrics)``: u at the particles and a dict with ``ek_deviation``
@@ -331,7 +331,7 @@ def _run(arrangements, kernels, walls, operators, fields, h, dx_over_h, volumes,
                     ffp_pos = None
                 for wall in walls:
                     for op in operators:
-                        sc = ScatterChannel(wall, op, kern, h, r, x, y, volumes=volumes,
+                        sc = ScatteredChannel(wall, op, kern, h, r, x, y, volumes=volumes,
                                             ffp=ffp_pos if wall == "ffp" else None)
                         dist = np.minimum(sc.y, lat.B - sc.y)
                         bulk = dist >= lat.reach

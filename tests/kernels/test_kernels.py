@@ -59,7 +59,7 @@ def test_kernel_derivative_matches_central_difference(kid):
 def test_radial_factor_is_derivative_over_distance_and_finite_at_zero(kid):
     k = KERNELS.resolve(kid)
     s = np.array([0.0, 1e-9, 0.4, 1.3])
-    f = k.f(s, 1.0)
+    f = k.dwds_over_s(s, 1.0)
     assert np.all(np.isfinite(f)) and np.all(f < 0)
     assert np.allclose(f[1:], k.dwds(s[1:], 1.0) / s[1:], rtol=1e-12)
     assert abs(f[0] - f[1]) < 1e-7 * abs(f[0])
@@ -108,7 +108,7 @@ def test_support_is_open_at_the_edge(kid):
 def test_compiled_shapes_match_python_versions():
     for k in KERNELS:
         for q in (0.0, 0.5, 1.0, 1.5, 2.5):
-            assert k._dw_q(q) == k._dw_q.py_func(q)
+            assert k._dw_over_q(q) == k._dw_over_q.py_func(q)
 
 
 @pytest.mark.parametrize("args, match", [
@@ -129,8 +129,8 @@ def test_kernel_rejects_bad_dimension_and_id():
 
 
 def test_code_dispatch_reaches_each_kernels_own_shape_functions():
-    from sphverify.kernels._jit import dw_q, w_q
+    from sphverify.kernels._jit import shape_derivative_over_q, shape
 
     for k in KERNELS:
         for q in (0.0, 0.3, 1.0, 1.7, 2.5, 2.99, 3.5):
-            assert w_q(k.code, q) == k._w(q) and dw_q(k.code, q) == k._dw_q(q), (k.id, q)
+            assert shape(k.code, q) == k._w(q) and shape_derivative_over_q(k.code, q) == k._dw_over_q(q), (k.id, q)

@@ -74,7 +74,7 @@ def _wall_integral(field, Uw, op_id, kid, h, y, atol):
         X = math.sqrt(X2)
         pts = [math.sqrt(b * b * h * h - eta * eta) for b in k.breakpoints if b * h > abs(eta)]
         g = (lambda x: x * x / (x * x + eta * eta)) if mcg else (lambda x: 1.0)
-        val = quad(lambda x: g(x) * float(k.f(math.hypot(x, eta), h)), 0.0, X,
+        val = quad(lambda x: g(x) * float(k.dwds_over_s(math.hypot(x, eta), h)), 0.0, X,
                    points=pts or None, epsabs=1e-14 / h**3, epsrel=1e-12, limit=200)[0]
         return 2.0 * val
 

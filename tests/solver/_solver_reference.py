@@ -34,7 +34,7 @@ def reference_rows(field, wall_id, op_id, kernel, h, ratio: Fraction, B, Uw=0.0,
         rr = np.where(keep, r, h)                  # placeholder where not kept
         if edge == "closed":
             rr = np.minimum(rr, S * h * (1 - 1e-14))
-        w = kernel.f(rr, h) * (1.0 if op_id == "mvt" else (ms * dx) ** 2 / rr**2)
+        w = kernel.dwds_over_s(rr, h) * (1.0 if op_id == "mvt" else (ms * dx) ** 2 / rr**2)
         return np.where(keep, w, 0.0)
 
     table = {n: weights(n) for n in range(0, 2 * ny + 1) if n <= M + 1}

@@ -72,7 +72,7 @@ def brute_force(field, wall, op, kernel_id, h, ratio, shift):
     r = np.hypot(dxm, dym)
     keep = (r > 0) & (r * r < lat.r2_open)
     rr = np.where(keep, r, h)
-    w = np.where(keep, k.f(rr, h) * (1.0 if op == "mvt" else dxm**2 / rr**2), 0.0)
+    w = np.where(keep, k.dwds_over_s(rr, h) * (1.0 if op == "mvt" else dxm**2 / rr**2), 0.0)
     ua = u[:, None]
     da = np.where(gbottom[None, :], y[:, None], lat.B - y[:, None])
     if wall == "gp-asm":

@@ -115,7 +115,7 @@ def test_checkerboard_perturbation_enters_the_initial_energy_of_both_solvers():
 def test_takeda_integral_form_adds_kappa_times_the_wall_slip(operator):
     # u = 1 everywhere, walls at rest: the fluid terms vanish and each row sees only
     # kappa(y) + kappa(B - y) of the continuous boundary integral (an independent quadrature)
-    from sphverify.walls.takeda_integral import takeda_coefficient
+    from sphverify.operators.takeda_kappa import takeda_coefficient
 
     ch = Channel("takeda", operator, "gaussian3", 0.1, 0.5)
     lat = ch.lattice

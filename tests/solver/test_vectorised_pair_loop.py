@@ -1,7 +1,7 @@
 """The vectorised pieces of the halved pair loop: fast_exp, the Gaussian pair weight, the strip sort.
 
 Independent values: ``math.exp`` (the C library's exp) for ``fast_exp``; the kernel's own
-``dw_q`` for the specialised Gaussian weight; the one-sided reference loop
+``shape_derivative_over_q`` for the specialised Gaussian weight; the one-sided reference loop
 (``evaluate_reference``, a different traversal of a different cell grid) for the whole loop.
 """
 import math
@@ -13,8 +13,8 @@ from numba import njit
 from sphverify.fields import Quadratic
 from sphverify.kernels import KERNELS
 from sphverify.kernels._fastexp import FAST_EXP_MIN, fast_exp
-from sphverify.kernels._jit import dw_q
-from sphverify.kernels.gaussian import gaussian_dw_q_sq
+from sphverify.kernels._jit import shape_derivative_over_q
+from sphverify.kernels.gaussian import gaussian_dw_over_q_sq
 from sphverify.solver._neighbours_jit import sort_into_strips
 from sphverify.solver._step_jit import evaluate, evaluate_reference
 from sphverify.solver._viscous_jit import gaussian_pair_weight, pair_weight
@@ -65,17 +65,17 @@ def test_fast_exp_loop_compiles_to_vector_code():
 
 @pytest.mark.parametrize("kernel", ["gaussian", "gaussian3"])
 def test_gaussian_block_weight_is_the_kernels_dw_q(kernel):
-    """The q^2 form the loop calls is dw_q itself (to 1e-15 relative) at the same q^2 = q * q."""
+    """The q^2 form the loop calls is shape_derivative_over_q itself (to 1e-15 relative) at the same q^2 = q * q."""
     k = KERNELS.resolve(kernel)
     q = np.linspace(1e-3, 2.999, 20_001)
-    sq = np.array([gaussian_dw_q_sq(v * v) for v in q])
-    ref = np.array([dw_q(k.code, v) for v in q])
+    sq = np.array([gaussian_dw_over_q_sq(v * v) for v in q])
+    ref = np.array([shape_derivative_over_q(k.code, v) for v in q])
     np.testing.assert_allclose(sq, ref, rtol=1e-15, atol=0)
 
 
 @pytest.mark.parametrize("ocode,eta2,plain", [(0, 0.0, True), (0, 1e-4, False), (1, 0.0, False), (1, 1e-4, False)])
 def test_gaussian_pair_weight_matches_pair_weight(ocode, eta2, plain):
-    """From r^2 (no square root) it differs from dw_q(sqrt(r^2) / h) only by the rounding of q^2.
+    """From r^2 (no square root) it differs from shape_derivative_over_q(sqrt(r^2) / h) only by the rounding of q^2.
 
     q^2 = r^2 / h^2 and (sqrt(r^2) / h)^2 differ by a few ulp, which exp turns into a relative
     difference of a few ulp times q^2 <= 9: 1e-14 bounds it.

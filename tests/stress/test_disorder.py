@@ -17,7 +17,7 @@ import sphverify
 from sphverify.errors import InputError
 from sphverify.solver.discrete import discrete_laplacian
 from sphverify.solver.lattice import Lattice
-from sphverify.solver.scatter import ScatterChannel, scatter_laplacian
+from sphverify.solver.scattered import ScatteredChannel, scattered_laplacian
 from sphverify.stress.disorder import (disorder_study, few_neighbours_study, field_errors, perturbed_lattice,
                                        poiseuille_steady, relaxed_arrangement)
 
@@ -34,19 +34,19 @@ def _lattice(h=H, dx_over_h=0.5, kernel="gaussian3"):
 def _errors(wall, op, eps, seed, field, h=H, kernel="gaussian3", volumes="kernel-sum"):
     lat = _lattice(h, kernel=kernel)
     x, y, _ = perturbed_lattice(lat, eps, seed)
-    return field_errors(ScatterChannel(wall, op, kernel, h, 0.5, x, y, volumes=volumes), field)
+    return field_errors(ScatteredChannel(wall, op, kernel, h, 0.5, x, y, volumes=volumes), field)
 
 
 # ----------------------------------------------------------------- the operator on the lattice
 @pytest.mark.parametrize("kernel", ["gaussian3", "wendland-c2"])
 @pytest.mark.parametrize("wall", WALLS)
-def test_scatter_laplacian_on_the_lattice_equals_discrete_laplacian(wall, kernel):
+def test_scattered_laplacian_on_the_lattice_equals_discrete_laplacian(wall, kernel):
     lat = _lattice(kernel=kernel)
     x, y, _ = lat.fluid()
     for op in OPERATORS:
         for field in ("linear", "quadratic"):
             _, ref = discrete_laplacian(field, wall, op, kernel, H, 0.5)
-            got = scatter_laplacian(field, wall, op, kernel, H, 0.5, x, y, volumes="lattice")
+            got = scattered_laplacian(field, wall, op, kernel, H, 0.5, x, y, volumes="lattice")
             assert np.max(np.abs(got - ref.ravel())) < 1e-12, (wall, op, field)
 
 
@@ -56,7 +56,7 @@ def test_matrix_reproduces_the_direct_sum_on_disordered_particles(wall):
     x, y, ffp = perturbed_lattice(lat, 0.5, 3, ffp_disorder=True, ffp=lat.ffp_rows())
     rng = np.random.default_rng(11)
     for op in OPERATORS:
-        sc = ScatterChannel(wall, op, "gaussian3", H, 0.5, x, y, ffp=ffp if wall == "ffp" else None)
+        sc = ScatteredChannel(wall, op, "gaussian3", H, 0.5, x, y, ffp=ffp if wall == "ffp" else None)
         u = rng.normal(size=sc.n)
         A, r = sc.matrix(0.3, -0.7)
         direct = sc.laplacian(u, 0.3, -0.7)
@@ -67,8 +67,8 @@ def test_takeda_equals_asm_on_a_linear_no_slip_field_under_disorder():
     # for f = y, Uw = 0: ASM ghost 2 Uw - f(d_b) = -d_b; Takeda Uw - (d_b/y_a)(y_a - Uw) = -d_b
     lat = _lattice()
     x, y, _ = perturbed_lattice(lat, 0.5, 5)
-    a = scatter_laplacian("linear", "gp-asm", "mvt", "gaussian3", H, 0.5, x, y)
-    t = scatter_laplacian("linear", "takeda", "mvt", "gaussian3", H, 0.5, x, y)
+    a = scattered_laplacian("linear", "gp-asm", "mvt", "gaussian3", H, 0.5, x, y)
+    t = scattered_laplacian("linear", "takeda", "mvt", "gaussian3", H, 0.5, x, y)
     near = y < 0.5
     assert np.max(np.abs(a[near] - t[near])) < 1e-10 * np.max(np.abs(a))
 
@@ -110,11 +110,11 @@ def test_kernel_sum_volumes_sum_to_the_channel_area(wall):
     lat = _lattice()
     area = lat.L * lat.B
     x, y, _ = lat.fluid()
-    sc = ScatterChannel(wall, "mvt", "gaussian3", H, 0.5, x, y)
+    sc = ScatteredChannel(wall, "mvt", "gaussian3", H, 0.5, x, y)
     assert abs(sc.volumes.sum() / area - 1) < 1e-5           # lattice: the gaussian3 lattice sum, 1 - 4.8e-6
     for seed in range(2):
         x, y, _ = perturbed_lattice(lat, 0.5, seed)
-        sc = ScatterChannel(wall, "mvt", "gaussian3", H, 0.5, x, y)
+        sc = ScatteredChannel(wall, "mvt", "gaussian3", H, 0.5, x, y)
         assert abs(sc.volumes.sum() / area - 1) < 3e-3        # disorder: 1/sum W is biased at O(eps^2)
 
 
@@ -122,11 +122,11 @@ def test_relaxed_arrangement_is_more_uniform_than_random():
     lat = _lattice()
     x, y = relaxed_arrangement(lat, "gaussian3", 0, iterations=40)
     assert x.size == lat.n and np.all((y > 0) & (y < lat.B))
-    sc = ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, x, y)
+    sc = ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, x, y)
     bulk = np.minimum(y, 1 - y) >= lat.reach
     rng = np.random.default_rng(0)
     xr, yr = rng.uniform(-1, 1, lat.n), rng.uniform(0, 1, lat.n)
-    sr = ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, xr, yr)
+    sr = ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, xr, yr)
     bulk_r = np.minimum(yr, 1 - yr) >= lat.reach
     # std of dx^2 sum W: ~0.1 for Poisson points at 108 neighbours; relaxation brings it well below
     assert np.std(sc.kernel_sum[bulk]) < 0.1 * np.std(sr.kernel_sum[bulk_r])
@@ -136,7 +136,7 @@ def test_reference_error_is_the_bulk_error_of_the_centred_quadratic():
     # ref_a = L[(y - y_a)^2 / 2]_a - 1, here evaluated directly, one particle at a time
     lat = _lattice()
     x, y, _ = perturbed_lattice(lat, 0.4, 1)
-    sc = ScatterChannel("gp-asm", "mcgvt", "gaussian3", H, 0.5, x, y)
+    sc = ScatteredChannel("gp-asm", "mcgvt", "gaussian3", H, 0.5, x, y)
     got = field_errors(sc, "quadratic")
     bulk = np.flatnonzero(np.minimum(y, 1 - y) >= lat.reach)
     direct = np.array([sc.laplacian(0.5 * (y - y[a]) ** 2, 0.5 * y[a] ** 2, 0.5 * (1 - y[a]) ** 2)[a] - 1.0
@@ -196,7 +196,7 @@ def test_sparse_steady_state_equals_a_long_explicit_run(wall):
     # only the Gaussian's row sums are shift-invariant to rounding; t_end = 30 is nu t / B^2 = 3.4
     lat = Lattice(h=H, dx=0.05, support=math.inf)
     x, y, row = lat.fluid()
-    sc = ScatterChannel(wall, "mvt", "gaussian", H, 0.5, x, y, volumes="lattice")
+    sc = ScatteredChannel(wall, "mvt", "gaussian", H, 0.5, x, y, volumes="lattice")
     u, m = poiseuille_steady(sc)
     r = sphverify.simulate("poiseuille", wall, "mvt", kernel="gaussian", h=H, t_end=30.0, dt_factor=0.25)
     rows = np.bincount(row, weights=u) / lat.nx
@@ -208,7 +208,7 @@ def test_sparse_steady_state_with_gaussian3_within_the_sheared_lattice_effect():
     # with gaussian3 the sheared lattice of the explicit run differs from the frozen one by ~1.5e-4 U0
     lat = _lattice()
     x, y, row = lat.fluid()
-    sc = ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, x, y, volumes="lattice")
+    sc = ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, x, y, volumes="lattice")
     u, _ = poiseuille_steady(sc)
     r = sphverify.simulate("poiseuille", "gp-asm", "mvt", kernel="gaussian3", h=H, t_end=30.0, dt_factor=0.25)
     assert np.max(np.abs(r.u - np.bincount(row, weights=u) / lat.nx)) < 1e-3 * U0
@@ -241,13 +241,13 @@ def test_few_neighbours_counts():
 # ----------------------------------------------------------------- bad input
 @pytest.mark.parametrize("call,match", [
     (lambda: perturbed_lattice(_lattice(), -0.1, 0), "`eps`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.0]), "`y`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0, 1.0], [0.5]), "`x` and `y`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], volumes="shepard"), "`volumes`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], ffp=([0.0], [-0.1])), "`ffp`"),
-    (lambda: ScatterChannel("ffp", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], ffp=([0.0], [0.1])), "`ffp`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", -H, 0.5, [0.0], [0.5]), "`h`"),
-    (lambda: ScatterChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5]).laplacian([1.0, 2.0]), "`u`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.0]), "`y`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0, 1.0], [0.5]), "`x` and `y`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], volumes="shepard"), "`volumes`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], ffp=([0.0], [-0.1])), "`ffp`"),
+    (lambda: ScatteredChannel("ffp", "mvt", "gaussian3", H, 0.5, [0.0], [0.5], ffp=([0.0], [0.1])), "`ffp`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", -H, 0.5, [0.0], [0.5]), "`h`"),
+    (lambda: ScatteredChannel("gp-asm", "mvt", "gaussian3", H, 0.5, [0.0], [0.5]).laplacian([1.0, 2.0]), "`u`"),
     (lambda: disorder_study(level="medium"), "`level`"),
     (lambda: disorder_study(level="quick", volumes="x", walls=("gp-asm",)), "`volumes`"),
     (lambda: disorder_study(level="quick", eps=()), "`eps`"),

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..kernels._jit import dw_q, w_q
+from ..kernels._jit import shape_derivative_over_q, shape
 from ._neighbours_jit import sort_into_cells
 from ._viscous_jit import pair_weight
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
@@ -99,11 +99,11 @@ def neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, ncx, ncy, L, r2_open):
 def kernel_sums(nf, start, dxs, dys, kcode, h, wscale):
     r""":math:`\sum_b W(r_{ab}, h)` over the pair list plus the self term W(0, h); ``wscale`` = sigma_2 / h^2."""
     out = np.empty(nf)
-    w0 = wscale * w_q(kcode, 0.0)
+    w0 = wscale * shape(kcode, 0.0)
     for a in range(nf):
         s = 0.0
         for k in range(start[a], start[a + 1]):
-            s += w_q(kcode, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
+            s += shape(kcode, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
         out[a] = w0 + wscale * s
     return out
 
@@ -201,7 +201,7 @@ def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kcode, h, fscale, vol, beta,
     for a in range(nf):
         for k in range(start[a], start[a + 1]):
             r = math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k])
-            f = fscale * dw_q(kcode, r / h)          # (1/r) dW/dr
+            f = fscale * shape_derivative_over_q(kcode, r / h)          # (1/r) dW/dr
             gx[a] += vol * f * dxs[k]
             gy[a] += vol * f * dys[k]
     most = 0.0

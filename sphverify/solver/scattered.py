@@ -30,17 +30,17 @@ import scipy.sparse as sp
 from .._validate import finite, finite_array
 from ..errors import InputError
 from ..walls._jit import FFP
-from ._scatter_jit import kernel_sums, laplacian_matrix, laplacian_pairs, neighbour_pairs
+from ._scattered_jit import kernel_sums, laplacian_matrix, laplacian_pairs, neighbour_pairs
 from ._walls_jit import BOTTOM, FLUID, TOP, build_sources
 from .discrete import Channel
 
-__all__ = ["ScatterChannel", "VOLUMES", "scatter_laplacian"]
+__all__ = ["ScatteredChannel", "VOLUMES", "scattered_laplacian"]
 
-#: Volume choices of :class:`ScatterChannel`.
+#: Volume choices of :class:`ScatteredChannel`.
 VOLUMES = ("kernel-sum", "lattice")
 
 
-class ScatterChannel:
+class ScatteredChannel:
     """Fluid particles at given positions, their wall sources, pair list and volumes.
 
     Parameters
@@ -157,7 +157,7 @@ class ScatterChannel:
         return sp.csr_matrix((vals, (rows, cols)), shape=(self.n, self.n)), rhs
 
 
-def scatter_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw=0.0, Uw_top=None, L=2.0, B=1.0,
+def scattered_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw=0.0, Uw_top=None, L=2.0, B=1.0,
                       volumes="kernel-sum", ffp=None, eta2=0.0):
     r"""Discrete SPH Laplacian of u = (f(y), 0) at scattered fluid particles.
 
@@ -166,7 +166,7 @@ def scatter_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw=0
     field : str or Field
         The manufactured field (``FIELDS`` id or object).
     wall, operator, kernel, h, dx_over_h, x, y, L, B, volumes, ffp, eta2
-        As for :class:`ScatterChannel`.
+        As for :class:`ScatteredChannel`.
     Uw, Uw_top : float
         Velocities of the walls at y = 0 and y = B (default f(B), as ``discrete_laplacian``).
 
@@ -178,6 +178,6 @@ def scatter_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw=0
     from ..fields import FIELDS
 
     field = FIELDS.resolve(field, "field")
-    sc = ScatterChannel(wall, operator, kernel, h, dx_over_h, x, y, L=L, B=B, volumes=volumes, ffp=ffp, eta2=eta2)
+    sc = ScatteredChannel(wall, operator, kernel, h, dx_over_h, x, y, L=L, B=B, volumes=volumes, ffp=ffp, eta2=eta2)
     uw_top = float(field.value(sc.channel.lattice.B)) if Uw_top is None else finite("Uw_top", Uw_top)
     return sc.laplacian(field.value(sc.y), finite("Uw", Uw), uw_top)

@@ -34,34 +34,27 @@ from __future__ import annotations
 
 import math
 import warnings
-from functools import lru_cache
 
 import numpy as np
 from numba import njit
 
-from .._validate import finite, finite_array, positive
+from .._validate import finite_array, positive
 from ..errors import InputError, SphverifyWarning
 from ..kernels import KERNELS
-from ..kernels._jit import dw_q
-from ..operators import OPERATORS
-from ..operators._jit import direction_weight
+from ..kernels._jit import shape_derivative_over_q
+from . import OPERATORS
+from ._jit import direction_weight
+from ._polar_jit import graded_edges
+from ._quadrature import gauss_legendre, tolerance
 
-__all__ = ["takeda_coefficient", "takeda_row_coefficients"]
+__all__ = ["takeda_coefficient"]
 
 #: Gauss-Legendre orders tried in turn until two agree within `tol`.
 _ORDERS = (12, 16, 24, 32, 48, 64)
-#: The t-pieces next to t = 0 are graded geometrically from t = a: the integrand has
-#: branch points (or poles, MCGVT) at t = +-i a, close to the real axis when a << R.
-_GRADE = 4.0
-
-
-@lru_cache(maxsize=None)
-def _nodes(n: int):
-    return np.polynomial.legendre.leggauss(n)
 
 
 @njit(error_model="numpy")
-def _angular(code_op, g0, xg, wg):
+def _angular(operator_code, g0, xg, wg):
     """Theta(g0) = integral of g over the chord [-g0, g0] of cos(theta).
 
     Gauss-Legendre with the nodes ``xg`` (two suffice: g is a polynomial of
@@ -69,26 +62,21 @@ def _angular(code_op, g0, xg, wg):
     """
     acc = 0.0
     for i in range(xg.size):
-        acc += wg[i] * direction_weight(code_op, g0 * xg[i])
+        acc += wg[i] * direction_weight(operator_code, g0 * xg[i])
     return g0 * acc
 
 
 @njit(error_model="numpy")
-def _reduced(a, radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg):
-    """K(a) of the module docstring, by Gauss-Legendre on pieces of t."""
+def _reduced(a, radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg):
+    """K(a) of the module docstring, by Gauss-Legendre on pieces of t.
+
+    The pieces next to t = 0 are graded geometrically from t = a (``_polar_jit.graded_edges``):
+    the integrand has branch points (or poles, MCGVT) at t = +-i a, close to the real axis when a << R.
+    """
     if a >= radius_q:
         return 0.0
     T = math.sqrt((radius_q - a) * (radius_q + a))
-    edges = [T]
-    for ib in range(breaks_q.size):
-        b = breaks_q[ib]
-        if b > a:
-            edges.append(math.sqrt((b - a) * (b + a)))
-    g = a
-    while g < T:
-        edges.append(g)
-        g *= _GRADE
-    e = np.sort(np.array(edges))
+    e = graded_edges(a, T, breaks_q, 1.0)
     acc = 0.0
     lo = 0.0
     for ie in range(e.size):
@@ -98,21 +86,22 @@ def _reduced(a, radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg):
             for i in range(xr.size):
                 t = lo + half * (xr[i] + 1.0)
                 q = math.sqrt(a * a + t * t)
-                acc += half * wr[i] * dw_q(code_k, q) * q * _angular(code_op, t / q, xg, wg) * t
+                acc += (half * wr[i] * shape_derivative_over_q(kernel_code, q) * q
+                        * _angular(operator_code, t / q, xg, wg) * t)
             lo = hi
     return acc / a
 
 
 @njit(error_model="numpy")
-def _reduced_profile(a, radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg, scale, out):
+def _reduced_profile(a, radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg, scale, out):
     for i in range(a.size):
-        out[i] = scale * _reduced(a[i], radius_q, breaks_q, code_k, code_op, xr, wr, xg, wg)
+        out[i] = scale * _reduced(a[i], radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg)
 
 
 def _profile(op, kern, h, a, order):
     out = np.empty(a.size)
-    xr, wr = _nodes(order)
-    xg, wg = _nodes(2)
+    xr, wr = gauss_legendre(order)
+    xg, wg = gauss_legendre(2)
     _reduced_profile(a, float(kern.quadrature_radius), np.asarray(kern.quadrature_breaks, dtype=float),
                      kern.code, op.code, xr, wr, xg, wg, op.prefactor(2) * kern.norm(2) / h**2, out)
     return out
@@ -166,9 +155,7 @@ def takeda_coefficient(operator, kernel, h, d, *, tol=1e-12):
     op = OPERATORS.resolve(operator, "operator")
     kern = KERNELS.resolve(kernel, "kernel")
     h = positive("h", h)
-    tol = finite("tol", tol)
-    if not 0.0 < tol < 1.0:
-        raise InputError(f"`tol` must be in (0, 1), got {tol!r}")
+    tol = tolerance(tol)
     da = finite_array("d", d)
     bad = ~(da > 0.0)
     if bad.any():
@@ -187,37 +174,3 @@ def takeda_coefficient(operator, kernel, h, d, *, tol=1e-12):
         warnings.warn(f"takeda_coefficient did not reach tol={tol:g} at order {_ORDERS[-1]}",
                       SphverifyWarning, stacklevel=2)
     return out.reshape(da.shape)
-
-
-def takeda_row_coefficients(channel, *, tol=1e-12):
-    r"""kappa at each lattice row's distance to the bottom and to the top wall of a ``Channel``.
-
-    Row j sits at :math:`y_j = (j + \tfrac12)\,dx`; its wall terms in the
-    continuous-Takeda solver are :math:`\kappa_{bot}[j]\,(u - U_{bot}) +
-    \kappa_{top}[j]\,(u - U_{top})`.
-
-    Parameters
-    ----------
-    channel : sphverify.solver.discrete.Channel
-        Supplies the operator, kernel, h, the row heights and B.
-    tol : float
-        As in :func:`takeda_coefficient`.
-
-    Returns
-    -------
-    bottom, top : ndarray, shape (ny,)
-        kappa(y_j) and kappa(B - y_j).
-
-    Raises
-    ------
-    TypeError
-        If `channel` has no ``lattice``, ``operator`` and ``kernel``.
-    """
-    try:
-        lat, op, kern = channel.lattice, channel.operator, channel.kernel
-    except AttributeError:
-        raise TypeError(f"`channel` must be a sphverify.solver.discrete.Channel, "
-                        f"got {type(channel).__name__}") from None
-    y = lat.y_rows
-    both = takeda_coefficient(op, kern, lat.h, np.concatenate([y, lat.B - y]), tol=tol)
-    return both[: y.size].copy(), both[y.size:].copy()

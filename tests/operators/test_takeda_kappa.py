@@ -21,7 +21,8 @@ from sphverify.operators._gaussian_line_jit import line_weight
 from sphverify.solver._viscous_jit import EDGE_RTOL, pair_weight
 from sphverify.solver.discrete import Channel
 from sphverify.solver.lattice import UNBOUNDED_CUTOFF
-from sphverify.walls.takeda_integral import takeda_coefficient, takeda_row_coefficients
+from sphverify.operators.takeda_kappa import takeda_coefficient
+from sphverify.solver.takeda_rows import takeda_row_coefficients
 
 KERNEL_IDS = ["gaussian", "gaussian3", "wendland-c2", "wendland-c4", "cubic-spline", "quintic-spline"]
 OPS = ["mvt", "mcgvt"]
@@ -41,7 +42,7 @@ def _mp_reference(op, kern, a, dps=15):
     """
     op = sphverify.OPERATORS.resolve(op)
     kern = sphverify.KERNELS.resolve(kern)
-    dwq = kern._dw_q           # the kernel's own w'(q)/q, in double precision
+    dwq = kern._dw_over_q           # the kernel's own w'(q)/q, in double precision
     mcgvt = op.id == "mcgvt"
     R = kern.support
     with mp.workdps(dps):
@@ -325,18 +326,6 @@ def test_shapes_and_models():
     assert np.array_equal(out.ravel(), takeda_coefficient("mcgvt", "gaussian3", 0.1, d.ravel()))
 
 
-def test_row_coefficients():
-    ch = Channel("takeda", "mcgvt", "gaussian3", 0.1, 0.5, L=1.0, B=1.0)
-    bottom, top = takeda_row_coefficients(ch)
-    y = ch.lattice.y_rows
-    assert bottom.shape == top.shape == (ch.lattice.ny,)
-    assert np.array_equal(bottom, takeda_coefficient("mcgvt", "gaussian3", 0.1, y))
-    assert np.allclose(top, takeda_coefficient("mcgvt", "gaussian3", 0.1, 1.0 - y), rtol=1e-14, atol=0)
-    assert np.count_nonzero(bottom) == np.count_nonzero(y < 0.3)
-    with pytest.raises(TypeError, match="Channel"):
-        takeda_row_coefficients("mvt")
-
-
 @pytest.mark.parametrize("kwargs, match", [
     (dict(d=0.0), "`d`"),
     (dict(d=[0.1, -0.1]), "`d`"),
@@ -354,32 +343,3 @@ def test_input_errors(kwargs, match):
     args.update(kwargs)
     with pytest.raises(InputError, match=match):
         takeda_coefficient(args["operator"], args["kernel"], args["h"], args["d"], tol=tol)
-
-
-@pytest.mark.parametrize("op", OPS)
-def test_integral_option_on_a_linear_field_of_the_lattice(op):
-    # What the continuous coefficient does to the row-reduced discrete operator (k_x = 0 block):
-    # the discrete Takeda is exact on u = y (the images continue the lattice), the integral
-    # option leaves d (kappa - kappa_disc) per row: h L is independent of h at fixed dx/h
-    # (a 1/h singularity, as for U0M but far smaller) and falls with dx/h (like (dx/h)^2
-    # asymptotically: test_image_sum_converges_to_kappa_at_second_order)
-    from sphverify.solver.stability import _table_blocks
-
-    worst = {}
-    for r in (0.5, 0.25):
-        for h in (0.1, 0.05):
-            ch = Channel("takeda", op, "gaussian3", h, r, L=1.0, B=1.0)
-            mat = next(iter(_table_blocks(ch)))[1]
-            y = ch.lattice.y_rows
-            near = y < ch.lattice.reach          # the top wall's images do not reach these rows
-            disc = mat.sum(axis=1)
-            bottom, _ = takeda_row_coefficients(ch)
-            exact = (mat @ y)[near]
-            integral = (mat @ y - disc * y + bottom * y)[near]
-            assert np.max(np.abs(exact)) < 1e-12 / h
-            assert np.allclose(h * integral, (h * y * (bottom - disc))[near], rtol=0, atol=1e-12)
-            worst[r, h] = np.max(np.abs(h * integral))
-    for r in (0.5, 0.25):
-        assert abs(worst[r, 0.05] / worst[r, 0.1] - 1) < 1e-6
-    assert worst[0.25, 0.1] < 0.7 * worst[0.5, 0.1]
-    assert 1e-3 < worst[0.5, 0.1] < 0.05
