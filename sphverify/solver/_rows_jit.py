@@ -22,17 +22,14 @@ import math
 import numpy as np
 from numba import njit
 
-from ..walls._jit import FFP
-from ..kernels.gaussian import Gaussian, Gaussian3
 from ..operators._jit import MVT
-from ._viscous_jit import _sum, gaussian_pair_weight, pair_weight
+from ..walls._jit import FFP
+from ._viscous_jit import gaussian_pair_weight, is_gaussian, pair_weight, partial_sums
 from ._walls_jit import seen_velocity
-
-_G0, _G1 = Gaussian.code, Gaussian3.code
 
 
 @njit(error_model="numpy")
-def offset_sum(delta, dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf):
+def offset_sum(delta, dy, dx, r2_open, kernel_code, operator_code, h, fscale, eta2, buf):
     r""":math:`S(\delta, \Delta y) = \sum_m w(m\,dx + \delta, \Delta y)` over the pairs with r^2 < r2_open.
 
     ``delta`` in [0, dx) and ``dy != 0`` (no pair at r = 0). The m range is the
@@ -47,20 +44,20 @@ def offset_sum(delta, dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf):
     half = math.sqrt(r2_open - dy2)
     m_lo = int(math.floor((-half - delta) / dx)) - 1
     n = min(int(math.ceil((half - delta) / dx)) + 2 - m_lo, buf.size)
-    if kcode == _G0 or kcode == _G1:
+    if is_gaussian(kernel_code):
         inv_h2 = 1.0 / (h * h)
-        plain = ocode == MVT and eta2 == 0.0
+        plain = operator_code == MVT and eta2 == 0.0
         for t in range(n):
             dxp = (m_lo + t) * dx + delta
             r2 = dxp * dxp + dy2
-            w = gaussian_pair_weight(ocode, dxp, r2, inv_h2, fscale, eta2, plain)
+            w = gaussian_pair_weight(operator_code, dxp, r2, inv_h2, fscale, eta2, plain)
             buf[t] = w if r2 < r2_open else 0.0
     else:
         for t in range(n):
             dxp = (m_lo + t) * dx + delta
             r2 = dxp * dxp + dy2
-            buf[t] = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2) if r2 < r2_open else 0.0
-    return _sum(buf, n)
+            buf[t] = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2) if r2 < r2_open else 0.0
+    return partial_sums(buf, n)
 
 
 @njit(error_model="numpy")
@@ -73,18 +70,23 @@ def phase(s_from, s_to, dx):
 
 
 @njit(error_model="numpy")
-def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
-                  uw_bottom, uw_top, s_wall, ffp_depth, kappa, out, flux):
+def row_laplacian(u, s, y, geometry, pair, walls, s_wall, ffp_depth, kappa, out, flux):
     r"""(L u)_j of every row and the per-particle wall fluxes.
 
+    `geometry`, `pair`, `walls` are the ``_records.ChannelGeometry`` (B, dx, reach,
+    volume are read), ``PairModel`` and ``WallState``.
     ``s_wall`` = (offset of the bottom FFP rows, offset of the top FFP rows);
     ``ffp_depth`` the depths (j + 1/2) dx of the FFP rows beyond each wall.
     ``kappa``, shape (2, ny) or empty: Takeda's imaginary particles as the
     continuous boundary integral, wall term :math:`\kappa_k(y_j)(u_j - U_k)`
-    (``walls.takeda_integral``) instead of the image sum.
+    (``solver.takeda_rows``) instead of the image sum.
     ``flux[k]`` receives :math:`\sum_j cV\sum_{\text{sources of wall }k}` (per
     particle of the row; times nx it is the particle solver's sum over fluid particles).
     """
+    B, dx, reach, vol = geometry.B, geometry.dx, geometry.reach, geometry.volume
+    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     ny = u.size
     buf = np.empty(2 * int(math.ceil(reach / dx)) + 8)
     flux[0] = 0.0
@@ -97,7 +99,7 @@ def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fs
             dy = y[k] - y[j]
             if dy * dy >= r2_open:
                 break
-            w = offset_sum(phase(s[j], s[k], dx), dy, dx, r2_open, kcode, ocode, h, fscale, eta2, buf)
+            w = offset_sum(phase(s[j], s[k], dx), dy, dx, r2_open, kernel_code, operator_code, h, fscale, eta2, buf)
             out[j] += w * (u[j] - u[k])
             out[k] += w * (u[k] - u[j])
     for j in range(ny):
@@ -111,24 +113,24 @@ def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fs
             for i in range(ffp_depth.size):
                 d = ffp_depth[i]
                 if db < reach:
-                    w = offset_sum(phase(s[j], s_wall[0], dx), db + d, dx, r2_open, kcode, ocode,
+                    w = offset_sum(phase(s[j], s_wall[0], dx), db + d, dx, r2_open, kernel_code, operator_code,
                                    h, fscale, eta2, buf)
                     fb += w * (u[j] - uw_bottom)
                 if dt_ < reach:
-                    w = offset_sum(phase(s[j], s_wall[1], dx), dt_ + d, dx, r2_open, kcode, ocode,
+                    w = offset_sum(phase(s[j], s_wall[1], dx), dt_ + d, dx, r2_open, kernel_code, operator_code,
                                    h, fscale, eta2, buf)
                     ft += w * (u[j] - uw_top)
         else:
             for k in range(ny):
                 # the ghost / image of row k below y = 0 (exists when y_k < reach), above y = B likewise
                 if db < reach and y[k] < reach:
-                    w = offset_sum(phase(s[j], s[k], dx), db + y[k], dx, r2_open, kcode, ocode,
+                    w = offset_sum(phase(s[j], s[k], dx), db + y[k], dx, r2_open, kernel_code, operator_code,
                                    h, fscale, eta2, buf)
                     if w != 0.0:
                         fb += w * (u[j] - seen_velocity(wall_code, u[k], y[k], u[j], db, uw_bottom))
                 dk = B - y[k]
                 if dt_ < reach and dk < reach:
-                    w = offset_sum(phase(s[j], s[k], dx), dt_ + dk, dx, r2_open, kcode, ocode,
+                    w = offset_sum(phase(s[j], s[k], dx), dt_ + dk, dx, r2_open, kernel_code, operator_code,
                                    h, fscale, eta2, buf)
                     if w != 0.0:
                         ft += w * (u[j] - seen_velocity(wall_code, u[k], dk, u[j], dt_, uw_top))
@@ -138,23 +140,22 @@ def row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fs
 
 
 @njit(error_model="numpy")
-def run_rows(u, s, y, s_wall, ffp_depth, kappa, geom, consts, uw_bottom, uw_top, nu, G, dt, nx,
-             max_steps, e0, tol, nc, energy, offset):
+def run_rows(u, s, y, s_wall, ffp_depth, kappa, geometry, pair, walls, step, stop, nx, energy, offset):
     r"""Explicit steps of the row model, as ``_step_jit.run``: :math:`u^{n+1} = u^n + dt(\nu L u^n + G)`,
     :math:`s^{n+1} = s^n + dt\,u^{n+1}` (kept mod dx), FFP offsets advance with their walls.
 
-    ``geom`` = (B, dx, reach, r2_open, h, vol), ``consts`` = (kcode, ocode, wall_code, fscale, c, eta2).
-    :math:`E_k = \tfrac12 V n_x\sum_j u_j^2`. Returns ``(steps, bad_step, bad_row, stopped)``.
+    `geometry`, `pair`, `walls`, `step`, `stop` as for ``_step_jit.run_plan`` (``_records``); `nx`
+    particles per row. :math:`E_k = \tfrac12 V n_x\sum_j u_j^2`. Returns ``(steps, bad_step, bad_row, stopped)``.
     """
-    B, dx, reach, r2_open, h, vol = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
-    kcode, ocode, wall_code = int(consts[0]), int(consts[1]), int(consts[2])
-    fscale, c, eta2 = consts[3], consts[4], consts[5]
+    dx, vol = geometry.dx, geometry.volume
+    uw_bottom, uw_top = walls.uw_bottom, walls.uw_top
+    nu, G, dt = step.nu, step.G, step.dt
+    max_steps, e0, tol, nc = stop.max_steps, stop.e0, stop.tol, stop.nc
     ny = u.size
     acc = np.empty(ny)
     flux = np.zeros(2)
     for n in range(1, max_steps + 1):
-        row_laplacian(u, s, y, B, dx, reach, r2_open, kcode, ocode, wall_code, h, fscale, eta2, c, vol,
-                      uw_bottom, uw_top, s_wall, ffp_depth, kappa, acc, flux)
+        row_laplacian(u, s, y, geometry, pair, walls, s_wall, ffp_depth, kappa, acc, flux)
         for j in range(ny):
             unew = u[j] + dt * (nu * acc[j] + G)
             if not np.isfinite(unew):

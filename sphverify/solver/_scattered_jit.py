@@ -25,9 +25,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..kernels._jit import shape_derivative_over_q, shape
+from ..kernels._jit import shape, shape_derivative_over_q
 from ._neighbours_jit import sort_into_cells
-from ._viscous_jit import pair_weight
+from ._viscous_jit import pair_weight_of
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
 
@@ -96,14 +96,14 @@ def neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, ncx, ncy, L, r2_open):
 
 
 @njit(error_model="numpy")
-def kernel_sums(nf, start, dxs, dys, kcode, h, wscale):
+def kernel_sums(nf, start, dxs, dys, kernel_code, h, wscale):
     r""":math:`\sum_b W(r_{ab}, h)` over the pair list plus the self term W(0, h); ``wscale`` = sigma_2 / h^2."""
     out = np.empty(nf)
-    w0 = wscale * shape(kcode, 0.0)
+    w0 = wscale * shape(kernel_code, 0.0)
     for a in range(nf):
         s = 0.0
         for k in range(start[a], start[a + 1]):
-            s += shape(kcode, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
+            s += shape(kernel_code, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
         out[a] = w0 + wscale * s
     return out
 
@@ -114,9 +114,14 @@ def _wall_distance(kind_b, ya, B):
 
 
 @njit(error_model="numpy")
-def laplacian_pairs(nf, fy, su, sd, kind, svol, start, nbr, dxs, dys, B, h, kcode, ocode, fscale, c, eta2,
-                    wall_code, uw_bottom, uw_top, out):
-    """(L u)_a of every fluid particle over the pair list; ``su`` = fluid velocities, then the sources' stored ones."""
+def laplacian_pairs(nf, fy, su, sd, kind, svol, pairs, B, pair, walls, out):
+    """(L u)_a of every fluid particle over the pair list; ``su`` = fluid velocities, then the sources' stored ones.
+
+    `pairs` is the ``_records.PairList``, `B` the channel width, `pair` the ``PairModel``, `walls` the
+    ``WallState``.
+    """
+    start, nbr, dxs, dys = pairs.start, pairs.source, pairs.dx, pairs.dy
+    c, wall_code, uw_bottom, uw_top = pair.prefactor, walls.wall_code, walls.uw_bottom, walls.uw_top
     for a in range(nf):
         ua = su[a]
         ya = fy[a]
@@ -124,7 +129,7 @@ def laplacian_pairs(nf, fy, su, sd, kind, svol, start, nbr, dxs, dys, B, h, kcod
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             r2 = dxs[k] * dxs[k] + dys[k] * dys[k]
-            w = svol[b] * pair_weight(kcode, ocode, dxs[k], r2, h, fscale, eta2)
+            w = svol[b] * pair_weight_of(pair, dxs[k], r2)
             kb = kind[b]
             if kb == FLUID:
                 acc += w * (ua - su[b])
@@ -135,16 +140,17 @@ def laplacian_pairs(nf, fy, su, sd, kind, svol, start, nbr, dxs, dys, B, h, kcod
 
 
 @njit(error_model="numpy")
-def laplacian_matrix(nf, fy, parent, sd, kind, svol, start, nbr, dxs, dys, B, h, kcode, ocode, fscale, c,
-                     eta2, wall_code, uw_bottom, uw_top):
+def laplacian_matrix(nf, fy, parent, sd, kind, svol, pairs, B, pair, walls):
     r"""The affine map u -> L u as ``(rows, cols, vals, rhs)``: :math:`(Lu)_a = \sum_k vals_k u_{cols_k} + rhs_a`.
 
     Entries are in COO form (duplicates summed by the caller). The seen
     velocity of a wall source is affine in (its mirror's velocity, u_a, U_w);
     its three coefficients are read off ``seen_velocity`` at unit arguments,
     so the mirror rule keeps its one home. ``parent[b]`` is the fluid particle
-    a mirror source copies (-1 for FFP particles, which carry U_w).
+    a mirror source copies (-1 for FFP particles, which carry U_w). Arguments as :func:`laplacian_pairs`.
     """
+    start, nbr, dxs, dys = pairs.start, pairs.source, pairs.dx, pairs.dy
+    c, wall_code, uw_bottom, uw_top = pair.prefactor, walls.wall_code, walls.uw_bottom, walls.uw_top
     n = start[nf]
     rows = np.empty(2 * n + nf, dtype=np.int64)
     cols = np.empty(2 * n + nf, dtype=np.int64)
@@ -157,7 +163,7 @@ def laplacian_matrix(nf, fy, parent, sd, kind, svol, start, nbr, dxs, dys, B, h,
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             r2 = dxs[k] * dxs[k] + dys[k] * dys[k]
-            w = c * svol[b] * pair_weight(kcode, ocode, dxs[k], r2, h, fscale, eta2)
+            w = c * svol[b] * pair_weight_of(pair, dxs[k], r2)
             kb = kind[b]
             diag += w
             if kb == FLUID:
@@ -187,7 +193,7 @@ def laplacian_matrix(nf, fy, parent, sd, kind, svol, start, nbr, dxs, dys, B, h,
 
 
 @njit(error_model="numpy")
-def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kcode, h, fscale, vol, beta, max_step, L, B):
+def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kernel_code, h, fscale, vol, beta, max_step, L, B):
     r"""One particle-shifting step :math:`\delta\mathbf r_a = -\beta h^2\nabla C_a` in place.
 
     :math:`\nabla C_a = \sum_b V\,\nabla_a W_{ab}` with constant volume ``vol``
@@ -201,7 +207,7 @@ def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kcode, h, fscale, vol, beta,
     for a in range(nf):
         for k in range(start[a], start[a + 1]):
             r = math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k])
-            f = fscale * shape_derivative_over_q(kcode, r / h)          # (1/r) dW/dr
+            f = fscale * shape_derivative_over_q(kernel_code, r / h)          # (1/r) dW/dr
             gx[a] += vol * f * dxs[k]
             gy[a] += vol * f * dys[k]
     most = 0.0

@@ -6,7 +6,7 @@ with periodic halo columns), the current x and u gathered into it
 (:func:`gather`), and the halved pair loop (``_viscous_jit.laplacian_halved``).
 
 :func:`run_plan` runs only the parts a scene needs, each switchable by its
-``plan`` (``PLAN_*``) so that it can be measured against not skipping:
+``plan`` (a ``_records.Plan``) so that it can be measured against not skipping:
 the wall loop of fluid particles whose support reaches no wall, the body-force
 add, the particle and wall-particle position updates, and the neighbour
 rebuild (a Verlet-style reuse of the structure while no interacting pair has
@@ -19,74 +19,52 @@ from numba import njit
 
 from ..walls._jit import FFP
 from ._neighbours_jit import sort_into_cells, sort_into_strips
+from ._records import STATS, Neighbours, Plan
 from ._viscous_jit import STRIP_M, laplacian_halved, laplacian_sources
-from ._walls_jit import build_sources, source_x_u, wall_sources
+from ._walls_jit import BOTTOM, build_sources, source_x_u, wall_sources
 
-#: Entries of the ``plan`` array of :func:`run_plan` (all floats; flags are 0 or 1).
-#: FAR_WALLS: skip the wall loop of fluid particles whose support reaches no wall;
-#: BODY_FORCE: add G; MOVE: update the fluid positions; MOVE_WALLS: update the FFP positions;
-#: CELLS_X: 0 rebuilds the neighbours every step, n > 0 keeps them on n x cells of width L / n
-#: (>= the interaction radius + the skin) until the skin is used up.
-PLAN_FAR_WALLS, PLAN_BODY_FORCE, PLAN_MOVE, PLAN_MOVE_WALLS, PLAN_CELLS_X = range(5)
-PLAN_SIZE = 5
-#: Counters of the ``stats`` array (int64) of :func:`run_plan`, accumulated over calls: neighbour
-#: builds, steps, fluid particles that ran the wall loop (summed over evaluations), wall and fluid
-#: candidates they evaluated, the longest run of steps on one build.
-STAT_BUILDS, STAT_STEPS, STAT_WALL_PARTICLES, STAT_WALL_CANDIDATES, STAT_FLUID_CANDIDATES, STAT_LONGEST = range(6)
-STAT_SIZE = 6
 #: The pair test of the reuse criterion bins the sources in heights of reach / SHIFT_BINS:
 #: it checks all sources within SHIFT_BINS + 1 bins (at most 1.25 interaction radii apart).
 SHIFT_BINS = 4
 
-
-@njit(error_model="numpy")
-def default_plan():
-    """Everything on (the far-wall skip too: its results are equal), neighbours rebuilt every step."""
-    plan = np.zeros(PLAN_SIZE)
-    plan[PLAN_FAR_WALLS] = 1.0
-    plan[PLAN_BODY_FORCE] = 1.0
-    plan[PLAN_MOVE] = 1.0
-    plan[PLAN_MOVE_WALLS] = 1.0
-    return plan
+#: Everything on (the far-wall skip too: its results are equal), neighbours rebuilt every step.
+DEFAULT_PLAN = Plan(far_walls=True, body_force=True, move=True, move_walls=True, cells_x=0)
 
 
 @njit(error_model="numpy")
-def build_neighbours(wall_code, fx, fy, ffp_x, ffp_y, ffp_kind, geom, ncx_cells):
-    """The neighbour structure of the current state on ``ncx_cells`` x cells of width L / ncx_cells.
+def build_neighbours(wall_code, fx, fy, ffp, geometry, ncx_cells):
+    """The neighbour structure (a ``_records.Neighbours``) of the current state on ``ncx_cells`` x cells.
 
-    Cells are split into STRIP_M strips each way (``sort_into_strips``, halo
-    columns shifted by -L / +L); rows are ``geom``'s (height >= the
-    interaction radius). Returns ``(fsrc, fshift, fstart, Y, wpar, wshift,
-    wstart, WY, WD, WK, sncx, sncy, parent, wkind, wy)``: the fluid extended
-    positions (source, shift, cell starts, heights), the wall ones (parent in
-    the sense of ``_walls_jit.wall_sources``, shift, starts, height, distance
-    beyond the wall, kind), the strip grid size, and the wall sources in
-    their own order (parent, kind, height).
+    Cells of width L / ncx_cells are split into STRIP_M strips each way
+    (``sort_into_strips``, halo columns shifted by -L / +L); rows are
+    `geometry`'s (height >= the interaction radius). `ffp` is the
+    ``FixedParticles`` of FFP (empty arrays for the other walls).
     """
-    L, B, reach = geom[0], geom[1], geom[2]
-    xmin, ymin, wy = geom[4], geom[5], geom[7]
-    ncy = int(geom[9])
+    L, B, reach = geometry.L, geometry.B, geometry.reach
+    xmin, ymin, wy, ncy = geometry.xmin, geometry.ymin, geometry.wy, geometry.ncy
     m = STRIP_M
     sw, sh, sncx, sncy = L / ncx_cells / m, wy / m, ncx_cells * m, ncy * m
-    parent, wkind, wys, wds = wall_sources(wall_code, fy, B, reach, ffp_y, ffp_kind)
+    parent, wkind, wys, wds = wall_sources(wall_code, fy, B, reach, ffp.y, ffp.kind)
     wxs = np.empty(parent.size)
     for k in range(parent.size):
-        wxs[k] = source_x_u(wall_code, fx, fx, ffp_x, parent, wkind, 0.0, 0.0, k)[0]
+        wxs[k] = source_x_u(wall_code, fx, fx, ffp.x, parent, wkind, 0.0, 0.0, k)[0]
     fsrc, fshift, fstart = sort_into_strips(fx, fy, xmin, ymin, sw, sh, sncx, sncy, m, L)
     wsrc, wshift, wstart = sort_into_strips(wxs, wys, xmin, ymin, sw, sh, sncx, sncy, m, L)
-    return (fsrc, fshift, fstart, fy[fsrc], parent[wsrc], wshift, wstart, wys[wsrc], wds[wsrc], wkind[wsrc],
-            sncx, sncy, parent, wkind, wys)
+    return Neighbours(fsrc, fshift, fstart, fy[fsrc], parent[wsrc], wshift, wstart, wys[wsrc], wds[wsrc],
+                      wkind[wsrc], sncx, sncy, parent, wkind, wys)
 
 
 @njit(error_model="numpy")
-def gather(wall_code, fx, fu, ffp_x, fwrap, wwrap, fsrc, fshift, wpar, wshift, WK, uw_bottom, uw_top,
-           X, U, WX, WU):
-    """Current x and u of the extended positions of :func:`build_neighbours`.
+def gather(fx, fu, ffp_x, fwrap, wwrap, nbr, walls, X, U, WX, WU):
+    """Current x and u of the extended positions of the ``Neighbours`` `nbr` (:func:`build_neighbours`).
 
     ``fwrap`` / ``wwrap`` are the periodic jumps (multiples of L) each fluid /
     FFP particle took since the build, undone so that x stays continuous
-    across the periodic boundary (zero when the structure is fresh).
+    across the periodic boundary (zero when the structure is fresh). `walls`
+    is the ``WallState``.
     """
+    fsrc, fshift, wpar, wshift, WK = nbr.fluid_source, nbr.fluid_shift, nbr.wall_parent, nbr.wall_shift, nbr.wall_kind
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     for k in range(fsrc.size):
         a = fsrc[k]
         X[k] = fx[a] + (fshift[k] + fwrap[a])
@@ -147,60 +125,39 @@ def relative_shift(fbin, disp, wbin, parent, wkind, wall_code, dwall, lo, hi):
 
 
 @njit(error_model="numpy")
-def _halved(nbr, X, U, WX, WU, geom, consts, uw_bottom, uw_top, out, wall_flux, skip_far_walls, work):
-    """``laplacian_halved`` on the structure ``nbr`` of :func:`build_neighbours` with gathered X, U, WX, WU."""
-    B, r2_open, h, vol = geom[1], geom[3], geom[10], geom[11]
-    kcode, ocode, wall_code = int(consts[0]), int(consts[1]), int(consts[2])
-    fscale, c, eta2 = consts[3], consts[4], consts[5]
-    fsrc, fstart, Y, wstart, WY, WD, WK, sncx, sncy = nbr[0], nbr[2], nbr[3], nbr[6], nbr[7], nbr[8], nbr[9], \
-        nbr[10], nbr[11]
-    wall_flux[0] = 0.0
-    wall_flux[1] = 0.0
-    laplacian_halved(X, Y, U, fsrc, fstart, WX, WY, WU, WD, WK, wstart, sncx, sncy, STRIP_M, B, h, r2_open,
-                     kcode, ocode, fscale, c, vol, eta2, wall_code, uw_bottom, uw_top, out, wall_flux,
-                     skip_far_walls, work)
-
-
-@njit(error_model="numpy")
-def evaluate(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top, out, wall_flux,
-             skip_far_walls=True):
+def evaluate(fx, fy, fu, ffp, geometry, pair, walls, out, wall_flux, skip_far_walls=True):
     """(L u)_a for every fluid particle at the current state (``laplacian_halved``).
 
     Regenerates the wall sources, sorts fluid and wall sources separately into
-    cells STRIP_M times finer than the grid of ``geom`` (with periodic halo
+    cells STRIP_M times finer than the grid of `geometry` (with periodic halo
     columns, ``sort_into_strips``) and visits each fluid pair once; with
     ``skip_far_walls`` the particles whose support reaches no wall skip the
-    wall loop (equal results).
-
-    ``geom`` = (L, B, reach, r2_open, xmin, ymin, wx, wy, ncx, ncy, h, vol) and
-    ``consts`` = (kcode, ocode, wall_code, fscale, c, eta2), as floats.
+    wall loop (equal results). `ffp` is the ``FixedParticles``, `geometry`,
+    `pair`, `walls` the ``ChannelGeometry``, ``PairModel``, ``WallState``
+    (``_records``).
     """
-    wall_code = int(consts[2])
-    nbr = build_neighbours(wall_code, fx, fy, ffp_x, ffp_y, ffp_kind, geom, int(geom[8]))
-    X, U = np.empty(nbr[0].size), np.empty(nbr[0].size)
-    WX, WU = np.empty(nbr[4].size), np.empty(nbr[4].size)
-    gather(wall_code, fx, fu, ffp_x, np.zeros(fx.size), np.zeros(ffp_x.size), nbr[0], nbr[1], nbr[4], nbr[5],
-           nbr[9], uw_bottom, uw_top, X, U, WX, WU)
-    _halved(nbr, X, U, WX, WU, geom, consts, uw_bottom, uw_top, out, wall_flux, skip_far_walls,
-            np.zeros(3, dtype=np.int64))
+    nbr = build_neighbours(walls.wall_code, fx, fy, ffp, geometry, geometry.ncx)
+    X, U = np.empty(nbr.fluid_source.size), np.empty(nbr.fluid_source.size)
+    WX, WU = np.empty(nbr.wall_parent.size), np.empty(nbr.wall_parent.size)
+    gather(fx, fu, ffp.x, np.zeros(fx.size), np.zeros(ffp.x.size), nbr, walls, X, U, WX, WU)
+    wall_flux[0] = 0.0
+    wall_flux[1] = 0.0
+    laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, skip_far_walls,
+                     np.zeros(3, dtype=np.int64))
 
 
 @njit(error_model="numpy")
-def evaluate_reference(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top, out, wall_flux):
+def evaluate_reference(fx, fy, fu, ffp, geometry, pair, walls, out, wall_flux):
     """As :func:`evaluate` with the one-sided loop over all sources (the serial reference path)."""
-    L, B, reach, r2_open = geom[0], geom[1], geom[2], geom[3]
-    xmin, ymin, wx, wy = geom[4], geom[5], geom[6], geom[7]
-    ncx, ncy, h, vol = int(geom[8]), int(geom[9]), geom[10], geom[11]
-    kcode, ocode, wall_code = int(consts[0]), int(consts[1]), int(consts[2])
-    fscale, c, eta2 = consts[3], consts[4], consts[5]
-    sx, sy, su, sd, kind = build_sources(wall_code, fx, fy, fu, B, reach, ffp_x, ffp_y, ffp_kind,
-                                         uw_bottom, uw_top)
+    xmin, ymin, wx, wy, ncx, ncy = (geometry.xmin, geometry.ymin, geometry.wx, geometry.wy, geometry.ncx,
+                                    geometry.ncy)
+    sx, sy, su, sd, kind = build_sources(walls.wall_code, fx, fy, fu, geometry.B, geometry.reach, ffp.x, ffp.y,
+                                         ffp.kind, walls.uw_bottom, walls.uw_top)
     order, start = sort_into_cells(sx, sy, xmin, ymin, wx, wy, ncx, ncy)
     wall_flux[0] = 0.0
     wall_flux[1] = 0.0
     laplacian_sources(fx.size, sx[order], sy[order], su[order], sd[order], kind[order], order, start,
-                      ncx, ncy, wx, wy, xmin, ymin, L, B, h, r2_open, kcode, ocode, fscale, c, vol, eta2,
-                      wall_code, uw_bottom, uw_top, out, wall_flux)
+                      geometry, pair, walls, out, wall_flux)
 
 
 @njit(error_model="numpy")
@@ -209,50 +166,52 @@ def wrap(x, xmin, L):
     return x - L * np.floor((x - xmin) / L)
 
 
-@njit(error_model="numpy")
-def run(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top, nu, G, dt,
-        max_steps, e0, tol, nc, energy, offset):
-    """:func:`run_plan` with :func:`default_plan` (every part run, neighbours rebuilt every step)."""
-    return run_plan(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top, nu, G, dt,
-                    max_steps, e0, tol, nc, energy, offset, default_plan(), np.zeros(STAT_SIZE, dtype=np.int64))
+def run(fx, fy, fu, ffp, geometry, pair, walls, step, stop, energy, offset):
+    """:func:`run_plan` with :data:`DEFAULT_PLAN` (every part run, neighbours rebuilt every step), no counters."""
+    return run_plan(fx, fy, fu, ffp, geometry, pair, walls, step, stop, energy, offset, DEFAULT_PLAN,
+                    np.zeros((), dtype=STATS))
 
 
 @njit(error_model="numpy")
-def run_plan(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top, nu, G, dt,
-             max_steps, e0, tol, nc, energy, offset, plan, stats):
+def run_plan(fx, fy, fu, ffp, geometry, pair, walls, step, stop, energy, offset, plan, stats):
     r"""Explicit steps :math:`u^{n+1} = u^n + dt\,(\nu L u^n + G)`, :math:`x^{n+1} = x^n + dt\,u^{n+1}`.
 
-    Updates ``fx, fu, ffp_x`` in place and stores :math:`E_k` after step n in
+    Updates ``fx, fu, ffp.x`` in place and stores :math:`E_k` after step n in
     ``energy[offset + n]`` (``energy[offset]`` holds the energy of the initial
-    state). With ``tol > 0`` it stops after the step with global index
-    g = offset + n >= nc once :math:`|E^g - E^{g-nc}|/E_0 < tol`. Returns
-    ``(steps, bad_step, bad_particle, stopped)``; ``bad_step = -1`` unless a
+    state). `step` is the ``_records.TimeStep`` (nu, G, dt), `stop` the
+    ``StopRule``: at most ``max_steps`` steps; with ``tol > 0`` it stops after the
+    step with global index g = offset + n >= nc once :math:`|E^g - E^{g-nc}|/E_0 < tol`.
+    Returns ``(steps, bad_step, bad_particle, stopped)``; ``bad_step = -1`` unless a
     non-finite acceleration or velocity appeared (then the state is that
     before the step).
 
-    ``plan`` (``PLAN_*``) says which parts run; a part switched off must be
+    `plan` (a ``_records.Plan``) says which parts run; a part switched off must be
     one whose effect is nil for the scene (no body force: G = 0; particles or
     walls at rest), which the caller checks (``Channel.plan``). With
-    ``plan[PLAN_CELLS_X] = n > 0`` the neighbour structure is built on n x
+    ``plan.cells_x = n > 0`` the neighbour structure is built on n x
     cells of width L / n and kept while :func:`relative_shift` stays below
     the skin L / n - (interaction radius): every pair interacting now was then
     in the structure. Heights never change (the solver has no vertical
-    motion), so the skin is needed in x only. ``stats`` (``STAT_*``, int64)
-    accumulates the counters.
+    motion), so the skin is needed in x only. `stats` (a 0-d array of dtype
+    ``_records.STATS``) accumulates the counters.
     """
     nf = fx.size
-    L, xmin, ymin, vol, reach = geom[0], geom[4], geom[5], geom[11], geom[2]
-    wall_code = int(consts[2])
-    skip_far = plan[PLAN_FAR_WALLS] != 0.0
-    add_g = plan[PLAN_BODY_FORCE] != 0.0
-    move = plan[PLAN_MOVE] != 0.0
-    move_walls = plan[PLAN_MOVE_WALLS] != 0.0
-    ncx_cells = int(plan[PLAN_CELLS_X])
+    L, xmin, ymin, vol, reach = geometry.L, geometry.xmin, geometry.ymin, geometry.volume, geometry.reach
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
+    nu, G, dt = step.nu, step.G, step.dt
+    max_steps, e0, tol, nc = stop.max_steps, stop.e0, stop.tol, stop.nc
+    ffp_x, ffp_kind = ffp.x, ffp.kind
+    counters = stats[()]
+    skip_far = plan.far_walls
+    add_g = plan.body_force
+    move = plan.move
+    move_walls = plan.move_walls
+    ncx_cells = plan.cells_x
     reuse = ncx_cells > 0
     if not reuse:
-        ncx_cells = int(geom[8])
+        ncx_cells = geometry.ncx
     # the x slack of the cells beyond the interaction radius, less a margin for the rounding of disp
-    skin = (L / ncx_cells - math.sqrt(geom[3])) * (1.0 - 1e-6)
+    skin = (L / ncx_cells - math.sqrt(pair.r2_open)) * (1.0 - 1e-6)
     acc = np.empty(nf)
     flux = np.zeros(2)
     work = np.zeros(3, dtype=np.int64)
@@ -260,33 +219,34 @@ def run_plan(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top
     wwrap = np.zeros(ffp_x.size)
     disp = np.zeros(nf)
     dwall = np.zeros(2)
-    nbr = build_neighbours(wall_code, fx, fy, ffp_x, ffp_y, ffp_kind, geom, ncx_cells)
-    stats[STAT_BUILDS] += 1
-    # the wall sources (nbr[12:15]) and all heights stay as built: bin them once
-    nbins = int(geom[9] * geom[7] / (reach / SHIFT_BINS * (1.0 + 1e-9))) + 1
+    nbr = build_neighbours(wall_code, fx, fy, ffp, geometry, ncx_cells)
+    counters.builds += 1
+    # the wall sources (nbr.source_*) and all heights stay as built: bin them once
+    nbins = int(geometry.ncy * geometry.wy / (reach / SHIFT_BINS * (1.0 + 1e-9))) + 1
     fbin = shift_bins(fy, ymin, reach, nbins)
-    wbin = shift_bins(nbr[14], ymin, reach, nbins)
+    wbin = shift_bins(nbr.source_y, ymin, reach, nbins)
     lo, hi = np.empty(nbins), np.empty(nbins)
     age = 0
-    X, U = np.empty(nbr[0].size), np.empty(nbr[0].size)
-    WX, WU = np.empty(nbr[4].size), np.empty(nbr[4].size)
+    X, U = np.empty(nbr.fluid_source.size), np.empty(nbr.fluid_source.size)
+    WX, WU = np.empty(nbr.wall_parent.size), np.empty(nbr.wall_parent.size)
     for n in range(1, max_steps + 1):
-        if n > 1 and (not reuse or relative_shift(fbin, disp, wbin, nbr[12], nbr[13], wall_code, dwall,
-                                                  lo, hi) >= skin):
-            nbr = build_neighbours(wall_code, fx, fy, ffp_x, ffp_y, ffp_kind, geom, ncx_cells)
-            stats[STAT_BUILDS] += 1
+        if n > 1 and (not reuse or relative_shift(fbin, disp, wbin, nbr.source_parent, nbr.source_kind, wall_code,
+                                                  dwall, lo, hi) >= skin):
+            nbr = build_neighbours(wall_code, fx, fy, ffp, geometry, ncx_cells)
+            counters.builds += 1
             age = 0
             fwrap[:] = 0.0
             wwrap[:] = 0.0
             disp[:] = 0.0
             dwall[:] = 0.0
-            X, U = np.empty(nbr[0].size), np.empty(nbr[0].size)
-            WX, WU = np.empty(nbr[4].size), np.empty(nbr[4].size)
+            X, U = np.empty(nbr.fluid_source.size), np.empty(nbr.fluid_source.size)
+            WX, WU = np.empty(nbr.wall_parent.size), np.empty(nbr.wall_parent.size)
         age += 1
-        stats[STAT_LONGEST] = max(stats[STAT_LONGEST], age)
-        gather(wall_code, fx, fu, ffp_x, fwrap, wwrap, nbr[0], nbr[1], nbr[4], nbr[5], nbr[9],
-               uw_bottom, uw_top, X, U, WX, WU)
-        _halved(nbr, X, U, WX, WU, geom, consts, uw_bottom, uw_top, acc, flux, skip_far, work)
+        counters.longest = max(counters.longest, age)
+        gather(fx, fu, ffp_x, fwrap, wwrap, nbr, walls, X, U, WX, WU)
+        flux[0] = 0.0
+        flux[1] = 0.0
+        laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, acc, flux, skip_far, work)
         if add_g:
             for a in range(nf):
                 acc[a] = fu[a] + dt * (nu * acc[a] + G)
@@ -309,22 +269,26 @@ def run_plan(fx, fy, fu, ffp_x, ffp_y, ffp_kind, geom, consts, uw_bottom, uw_top
                 disp[a] += dt * fu[a]
         if move_walls:
             for k in range(ffp_x.size):
-                uw = uw_bottom if ffp_kind[k] == 1 else uw_top
+                uw = uw_bottom if ffp_kind[k] == BOTTOM else uw_top
                 xn = ffp_x[k] + dt * uw
                 jump = L * np.floor((xn - xmin) / L)
                 ffp_x[k] = xn - jump
                 wwrap[k] += jump
             dwall[0] += dt * uw_bottom
             dwall[1] += dt * uw_top
-        stats[STAT_STEPS] += 1
+        counters.steps += 1
         g = offset + n
         energy[g] = 0.5 * vol * ek
         if tol > 0.0 and g >= nc and abs(energy[g] - energy[g - nc]) < tol * e0:
-            stats[STAT_WALL_PARTICLES] += work[0]
-            stats[STAT_WALL_CANDIDATES] += work[1]
-            stats[STAT_FLUID_CANDIDATES] += work[2]
+            _add_work(counters, work)
             return n, -1, -1, True
-    stats[STAT_WALL_PARTICLES] += work[0]
-    stats[STAT_WALL_CANDIDATES] += work[1]
-    stats[STAT_FLUID_CANDIDATES] += work[2]
+    _add_work(counters, work)
     return max_steps, -1, -1, False
+
+
+@njit(error_model="numpy")
+def _add_work(counters, work):
+    """Add the evaluation counters ``work`` of :func:`laplacian_halved` to the ``STATS`` record."""
+    counters.wall_particles += work[0]
+    counters.wall_candidates += work[1]
+    counters.fluid_candidates += work[2]

@@ -46,40 +46,57 @@ _G0, _G1 = Gaussian.code, Gaussian3.code
 
 
 @njit(error_model="numpy")
-def radial_weight(ocode, dxp, r2, eta2):
+def is_gaussian(kernel_code):
+    """True for the Gaussian kernels (codes 0, 1), whose loops take :func:`gaussian_pair_weight`."""
+    return kernel_code == _G0 or kernel_code == _G1
+
+
+@njit(error_model="numpy")
+def radial_weight(operator_code, dxp, r2, eta2):
     """g(e) r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0."""
-    return direction_weight(ocode, dxp / math.sqrt(r2)) * (r2 / (r2 + eta2))
+    return direction_weight(operator_code, dxp / math.sqrt(r2)) * (r2 / (r2 + eta2))
 
 
 @njit(error_model="numpy")
-def pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2):
-    """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0."""
-    return fscale * shape_derivative_over_q(kcode, math.sqrt(r2) / h) * radial_weight(ocode, dxp, r2, eta2)
+def pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2):
+    """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0; fscale = sigma_2 / h^4."""
+    return (fscale * shape_derivative_over_q(kernel_code, math.sqrt(r2) / h)
+            * radial_weight(operator_code, dxp, r2, eta2))
 
 
 @njit(error_model="numpy")
-def gaussian_pair_weight(ocode, dxp, r2, inv_h2, fscale, eta2, plain):
+def pair_weight_of(pair, dxp, r2):
+    """:func:`pair_weight` with the fields of a ``_records.PairModel`` (loops outside the hot path)."""
+    return pair_weight(pair.kernel_code, pair.operator_code, dxp, r2, pair.h, pair.scale, pair.eta2)
+
+
+@njit(error_model="numpy")
+def gaussian_pair_weight(operator_code, dxp, r2, inv_h2, fscale, eta2, plain):
     """:func:`pair_weight` of the Gaussian kernels (codes 0, 1) for r2 < r2_open, from q^2 = r2 / h^2.
 
     No square root (none at all with ``plain``: MVT with eta2 = 0, where
     :func:`radial_weight` is exactly 1) and no branch, so that a loop of calls vectorises.
     """
     w = fscale * gaussian_dw_over_q_sq(r2 * inv_h2)
-    return w if plain else w * radial_weight(ocode, dxp, r2, eta2)
+    return w if plain else w * radial_weight(operator_code, dxp, r2, eta2)
 
 
 @njit(error_model="numpy")
-def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, ncx, ncy, wx, wy, xmin, ymin,
-                      L, B, h, r2_open, kcode, ocode, fscale, c, vol, eta2,
-                      wall_code, uw_bottom, uw_top, out, wall_flux):
+def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, geometry, pair, walls, out, wall_flux):
     """Discrete Laplacian of every fluid particle; sources given in cell order.
 
     ``sx ... kind`` are the sources permuted by ``order`` (sorted position p holds
-    source ``order[p]``; fluid sources are 0..nf-1). ``out[a]`` receives (L u)_a
-    for fluid particle a; ``wall_flux[0]`` / ``[1]`` the sums over fluid a of the
-    bottom / top wall sources' contributions (the wall force per unit mass and
-    viscosity, times V). Returns nothing.
+    source ``order[p]``; fluid sources are 0..nf-1) on the cell grid of `geometry`
+    (a ``_records.ChannelGeometry``); `pair` is the ``PairModel``, `walls` the
+    ``WallState``. ``out[a]`` receives (L u)_a for fluid particle a;
+    ``wall_flux[0]`` / ``[1]`` the sums over fluid a of the bottom / top wall
+    sources' contributions (the wall force per unit mass and viscosity, times V).
+    Returns nothing.
     """
+    ncx, ncy, L, B, vol = geometry.ncx, geometry.ncy, geometry.L, geometry.B, geometry.volume
+    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     for c0 in range(ncx * ncy):
         cy0 = c0 // ncx
         cx0 = c0 - cy0 * ncx
@@ -114,7 +131,7 @@ def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, ncx, ncy, wx, wy, 
                         r2 = dxp * dxp + dyp * dyp
                         if r2 >= r2_open:
                             continue
-                        w = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2)
+                        w = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2)
                         k = kind[q]
                         if k == FLUID:
                             acc += w * (ua - su[q])
@@ -132,20 +149,7 @@ def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, ncx, ncy, wx, wy, 
 
 
 @njit(error_model="numpy")
-def row_offset_weights(kcode, ocode, h, dx, fscale, eta2, r2_open, ya, yb, m_max, out):
-    """Pair weights w(m dx, ya - yb) for integer x-offsets m = -m_max..m_max (stability matrices)."""
-    for m in range(-m_max, m_max + 1):
-        dxp = m * dx
-        dyp = ya - yb
-        r2 = dxp * dxp + dyp * dyp
-        if r2 >= r2_open or r2 == 0.0:
-            out[m + m_max] = 0.0
-        else:
-            out[m + m_max] = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2)
-
-
-@njit(error_model="numpy")
-def _sum(buf, n):
+def partial_sums(buf, n):
     """buf[0] + ... + buf[n - 1] in four interleaved partial sums."""
     s0 = s1 = s2 = s3 = 0.0
     k = 0
@@ -162,7 +166,8 @@ def _sum(buf, n):
 
 
 @njit(error_model="numpy")
-def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kcode, ocode, h, inv_h2, r2_open, fscale, eta2, buf):
+def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel_code, operator_code, h, inv_h2, r2_open, fscale,
+                      eta2, buf):
     """Sum over the buffered candidates j0 <= j < nb of d = w_aj (u_a - u_j); each d is also subtracted from BA[j].
 
     The Gaussian kernels take a branch-free loop from the multiple of BLOCK_PAD
@@ -170,53 +175,53 @@ def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kcode, ocode, h, inv_h
     the support are computed and masked out) that LLVM vectorises; the other
     kernels a scalar loop calling :func:`pair_weight`.
     """
-    if kcode == _G0 or kcode == _G1:
-        plain = ocode == MVT and eta2 == 0.0
+    if is_gaussian(kernel_code):
+        plain = operator_code == MVT and eta2 == 0.0
         k0 = j0 // BLOCK_PAD * BLOCK_PAD
         for k in range(k0, nb):
             j = uint64(k)               # unsigned indices: no wraparound test, so the loop vectorises
             dxp = xa - BX[j]
             dyp = ya - BY[j]
             r2 = dxp * dxp + dyp * dyp
-            w = gaussian_pair_weight(ocode, dxp, min(r2, r2_open), inv_h2, fscale, eta2, plain)
+            w = gaussian_pair_weight(operator_code, dxp, min(r2, r2_open), inv_h2, fscale, eta2, plain)
             d = w * (ua - BU[j]) if not r2 >= r2_open and k >= j0 else 0.0    # a NaN r2 stays NaN
             buf[uint64(k - k0)] = d
             BA[j] -= d
-        return _sum(buf, nb - k0)
+        return partial_sums(buf, nb - k0)
     s = 0.0
     for j in range(j0, nb):
         dxp = xa - BX[j]
         dyp = ya - BY[j]
         r2 = dxp * dxp + dyp * dyp
         if not r2 >= r2_open:          # as the reference loop: a NaN r2 reaches the sum
-            d = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2) * (ua - BU[j])
+            d = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2) * (ua - BU[j])
             s += d
             BA[j] -= d
     return s
 
 
 @njit(error_model="numpy")
-def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kcode, ocode, h, inv_h2, r2_open, fscale, eta2,
-                     wall_code, B, uw_bottom, uw_top, buf, buf2):
+def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kernel_code, operator_code, h, inv_h2, r2_open, fscale,
+                     eta2, wall_code, B, uw_bottom, uw_top, buf, buf2):
     """One-sided sums over the buffered wall sources 0 <= j < nb of w_aj (u_a - seen u_j): (bottom, top).
 
     As :func:`_fluid_candidates`: a branch-free vectorisable loop for the Gaussian kernels.
     """
-    if kcode == _G0 or kcode == _G1:
-        plain = ocode == MVT and eta2 == 0.0
+    if is_gaussian(kernel_code):
+        plain = operator_code == MVT and eta2 == 0.0
         for k in range(nb):
             j = uint64(k)
             dxp = xa - BX[j]
             dyp = ya - BY[j]
             r2 = dxp * dxp + dyp * dyp
-            w = gaussian_pair_weight(ocode, dxp, min(r2, r2_open), inv_h2, fscale, eta2, plain)
+            w = gaussian_pair_weight(operator_code, dxp, min(r2, r2_open), inv_h2, fscale, eta2, plain)
             bottom = BK[j] == BOTTOM
             da = ya if bottom else B - ya
             uw = uw_bottom if bottom else uw_top
             d = w * (ua - seen_velocity(wall_code, BU[j], BD[j], ua, da, uw)) if not r2 >= r2_open else 0.0
             buf[j] = d if bottom else 0.0
             buf2[j] = 0.0 if bottom else d
-        return _sum(buf, nb), _sum(buf2, nb)
+        return partial_sums(buf, nb), partial_sums(buf2, nb)
     fb = 0.0
     ft = 0.0
     for j in range(nb):
@@ -224,7 +229,7 @@ def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kcode, ocode, h, inv_h2
         dyp = ya - BY[j]
         r2 = dxp * dxp + dyp * dyp
         if not r2 >= r2_open:
-            w = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2)
+            w = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2)
             if BK[j] == BOTTOM:
                 fb += w * (ua - seen_velocity(wall_code, BU[j], BD[j], ua, ya, uw_bottom))
             else:
@@ -250,14 +255,13 @@ def _padded(n):
 
 
 @njit(error_model="numpy")
-def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, m, B, h, r2_open,
-                     kcode, ocode, fscale, c, vol, eta2, wall_code, uw_bottom, uw_top, out, wall_flux,
-                     skip_far_walls, work):
+def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, skip_far_walls, work):
     """As :func:`laplacian_sources`, visiting each fluid-fluid pair once.
 
-    Fluid particles (``X, Y, U`` at the extended positions of
-    ``_neighbours_jit.sort_into_strips`` with m halo columns, ``src``/``start``)
-    and wall sources (``WX ... WK``, ``wstart``, same extended grid) are sorted
+    Fluid particles (``X, U`` at the extended positions of
+    ``_neighbours_jit.sort_into_strips`` with m = STRIP_M halo columns; heights,
+    sources and cell starts from the ``_records.Neighbours`` `nbr`) and wall
+    sources (``WX, WU`` and `nbr`'s ``wall_*``, same extended grid) are sorted
     separately; cells are at least reach / m wide, so that a pair's cells are
     at most m columns and m rows apart. A fluid pair is evaluated from the
     lower of its two cell rows, and within a row from the lower position.
@@ -280,7 +284,15 @@ def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, 
     (its out-of-reach terms are masked to exact zeros, so the results are
     equal). ``work`` (int64, 3) accumulates the fluid particles that ran the
     wall loop, the wall candidates and the fluid candidates they evaluated.
+    `geometry` supplies B and the volume, `pair` the pair model, `walls` the wall state.
     """
+    Y, src, start = nbr.fluid_y, nbr.fluid_source, nbr.fluid_start
+    WY, WD, WK, wstart = nbr.wall_y, nbr.wall_depth, nbr.wall_kind, nbr.wall_start
+    ncx, ncy, m = nbr.ncx, nbr.ncy, STRIP_M
+    B, vol = geometry.B, geometry.volume
+    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     ne = ncx + 2 * m
     nf = out.size
     acc_e = np.zeros(X.size)
@@ -352,16 +364,17 @@ def laplacian_halved(X, Y, U, src, start, WX, WY, WU, WD, WK, wstart, ncx, ncy, 
                 xa = X[p]
                 ya = Y[p]
                 ua = U[p]
-                s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kcode, ocode, h, inv_h2,
-                                      r2_open, fscale, eta2, buf)
+                s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kernel_code, operator_code, h,
+                                      inv_h2, r2_open, fscale, eta2, buf)
                 work[2] += nb - (p - p0 + 1)
                 fb = 0.0
                 ft = 0.0
                 if nw > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
                     work[0] += 1
                     work[1] += nwp
-                    fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kcode, ocode, h, inv_h2,
-                                              r2_open, fscale, eta2, wall_code, B, uw_bottom, uw_top, buf, buf2)
+                    fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kernel_code, operator_code,
+                                              h, inv_h2, r2_open, fscale, eta2, wall_code, B, uw_bottom, uw_top,
+                                              buf, buf2)
                 acc_e[p] += s + (fb + ft)
                 wall_flux[0] += cv * fb
                 wall_flux[1] += cv * ft

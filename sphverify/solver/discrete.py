@@ -9,10 +9,11 @@ from .._validate import finite, finite_array, positive
 from ..errors import InputError
 from ..kernels import KERNELS
 from ..operators import OPERATORS
-from ..walls import WALLS
-from ..walls._jit import FFP, NONE
-from ._step_jit import (PLAN_BODY_FORCE, PLAN_CELLS_X, PLAN_FAR_WALLS, PLAN_MOVE, PLAN_MOVE_WALLS, PLAN_SIZE,
-                        STAT_SIZE, evaluate, run_plan)
+from ..walls import WALLS, is_discrete
+from ..walls._jit import FFP
+from ._records import (Plan, channel_geometry, fixed_particles, new_stats, pair_model, stop_rule, time_step,
+                       wall_state)
+from ._step_jit import evaluate, run_plan
 from ._viscous_jit import STRIP_M
 from .lattice import Lattice
 
@@ -102,12 +103,9 @@ class Channel:
 
     def __init__(self, wall, operator, kernel, h, dx_over_h, *, L=2.0, B=1.0, eta2=0.0, physics=None,
                  skips=None):
-        self.wall = WALLS.resolve(wall, "wall")
+        self.wall = WALLS.resolve(wall, "wall", where=is_discrete)
         self.operator = OPERATORS.resolve(operator, "operator")
         self.kernel = KERNELS.resolve(kernel, "kernel")
-        if self.wall.code == NONE:
-            raise InputError("`wall` 'none' has no discrete channel model; "
-                             "valid: ffp, gp-asm, gp-u0m, takeda")
         h = positive("h", h)
         r = positive("dx_over_h", dx_over_h)
         if r > 1.0:
@@ -118,15 +116,11 @@ class Channel:
         self.lattice = Lattice(h=h, dx=r * h, support=self.kernel.support, L=positive("L", L),
                                B=positive("B", B))
         lat = self.lattice
-        self.geom = np.array([lat.L, lat.B, lat.reach, lat.r2_open, *lat.grid(), lat.h, lat.volume],
-                             dtype=float)
-        fscale = self.kernel.norm(2) / h**4
-        self.consts = np.array([self.kernel.code, self.operator.code, self.wall.code, fscale,
-                                self.operator.prefactor(2), self.eta2], dtype=float)
-        if self.wall.code == FFP:
-            self.ffp = lat.ffp_rows()
-        else:
-            self.ffp = (np.empty(0), np.empty(0), np.empty(0, dtype=np.int64))
+        #: The records the compiled code takes (``_records``): the channel and its cells, the pair term.
+        self.geometry = channel_geometry(lat)
+        self.pair = pair_model(self.kernel, self.operator, lat.h, self.eta2, lat.r2_open)
+        #: The fixed wall particles of FFP on the lattice (empty for the other walls): ``(x, y, kind)``.
+        self.ffp = fixed_particles(*(lat.ffp_rows() if self.wall.code == FFP else ((), (), ())))
         if physics is not None:
             physics.check_supported()
         self.physics = physics
@@ -152,8 +146,12 @@ class Channel:
                              f"interaction radius + skin ({lat.reach + skin!r})")
         return n
 
+    def walls(self, uw_bottom=0.0, uw_top=0.0):
+        """The ``_records.WallState`` of this wall model with the wall velocities `uw_bottom`, `uw_top`."""
+        return wall_state(self.wall.code, uw_bottom, uw_top)
+
     def plan(self, G=0.0, uw_bottom=0.0, uw_top=0.0, u=None):
-        """The ``plan`` array of ``_step_jit.run_plan``: the parts to run for this scene and these skips.
+        """The ``_records.Plan`` of ``_step_jit.run_plan``: the parts to run for this scene and these skips.
 
         A part is left out only if its skip is on and the scene's physics says
         it is nil; that claim is checked against the run's values: `G` (body
@@ -179,28 +177,27 @@ class Channel:
                 raise InputError("the scene's physics has particles at rest, but a body force or a moving "
                                  "wall moves them")
             at_rest = not ph.particles_move and (u is None or not np.any(np.asarray(u) != 0.0))
-        plan = np.zeros(PLAN_SIZE)
-        plan[PLAN_FAR_WALLS] = float(sk.far_walls)
-        plan[PLAN_BODY_FORCE] = float(not (sk.body_force and ph is not None and not ph.body_force))
-        plan[PLAN_MOVE] = float(not (sk.positions and at_rest))
-        plan[PLAN_MOVE_WALLS] = float(not (sk.wall_positions and ph is not None and not ph.moving_walls))
-        if sk.verlet_skin is not None:
-            plan[PLAN_CELLS_X] = float(self.reuse_cells(sk.verlet_skin))
-        return plan
+        return Plan(far_walls=bool(sk.far_walls),
+                    body_force=not (sk.body_force and ph is not None and not ph.body_force),
+                    move=not (sk.positions and at_rest),
+                    move_walls=not (sk.wall_positions and ph is not None and not ph.moving_walls),
+                    cells_x=0 if sk.verlet_skin is None else self.reuse_cells(sk.verlet_skin))
 
     def advance(self, x, y, u, ffp_x, uw, nu, G, dt, steps, e0, tol, nc, energy, offset, stats=None):
         """Explicit steps of the particle solver (``_step_jit.run_plan``) with :meth:`plan`'s parts.
 
-        Updates `x`, `u`, `ffp_x` in place (contiguous float arrays); `uw` is
-        (bottom, top) wall velocity; `stats` (int64, ``STAT_SIZE``) accumulates the
-        solver's counters if given. Returns ``(steps, bad_step, bad_particle, stopped)``
-        as ``run_plan``.
+        Updates `x`, `u`, `ffp_x` in place (contiguous float arrays; `y` the fluid heights,
+        `ffp_x` the current x of the FFP particles); `uw` is (bottom, top) wall velocity,
+        `nu`, `G`, `dt` the step, `steps`, `e0`, `tol`, `nc` the stop rule
+        (``_records.StopRule``), `energy` and `offset` as for ``run_plan``; `stats`
+        (``_records.new_stats()``) accumulates the solver's counters if given.
+        Returns ``(steps, bad_step, bad_particle, stopped)`` as ``run_plan``.
         """
         plan = self.plan(G, uw[0], uw[1], u)
         if stats is None:
-            stats = np.zeros(STAT_SIZE, dtype=np.int64)
-        return run_plan(x, y, u, ffp_x, self.ffp[1], self.ffp[2], self.geom, self.consts, float(uw[0]),
-                        float(uw[1]), nu, G, dt, steps, e0, tol, nc, energy, offset, plan, stats)
+            stats = new_stats()
+        return run_plan(x, y, u, self.ffp._replace(x=ffp_x), self.geometry, self.pair, self.walls(*uw),
+                        time_step(nu, G, dt), stop_rule(steps, e0, tol, nc), energy, offset, plan, stats)
 
     def laplacian(self, x, u, uw_bottom=0.0, uw_top=0.0, ffp_x=None):
         """(L u)_a of every fluid particle (lattice order) and the two wall fluxes.
@@ -213,10 +210,9 @@ class Channel:
         _, y, _ = self.lattice.fluid()
         out = np.empty(y.size)
         flux = np.zeros(2)
-        fx = self.ffp[0] if ffp_x is None else np.ascontiguousarray(ffp_x, dtype=float)
+        ffp = self.ffp if ffp_x is None else self.ffp._replace(x=np.ascontiguousarray(ffp_x, dtype=float))
         evaluate(np.ascontiguousarray(x, dtype=float), y, np.ascontiguousarray(u, dtype=float),
-                 fx, self.ffp[1], self.ffp[2], self.geom, self.consts, float(uw_bottom), float(uw_top),
-                 out, flux)
+                 ffp, self.geometry, self.pair, self.walls(uw_bottom, uw_top), out, flux)
         return out, flux * self.lattice.volume
 
 

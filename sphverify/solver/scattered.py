@@ -27,9 +27,10 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .._validate import finite, finite_array
+from .._validate import choice, finite, finite_array
 from ..errors import InputError
 from ..walls._jit import FFP
+from ._records import PairList
 from ._scattered_jit import kernel_sums, laplacian_matrix, laplacian_pairs, neighbour_pairs
 from ._walls_jit import BOTTOM, FLUID, TOP, build_sources
 from .discrete import Channel
@@ -76,9 +77,7 @@ class ScatteredChannel:
                  ffp=None, eta2=0.0):
         self.channel = ch = Channel(wall, operator, kernel, h, dx_over_h, L=L, B=B, eta2=eta2)
         lat = ch.lattice
-        if volumes not in VOLUMES:
-            raise InputError(f"`volumes` must be one of {', '.join(VOLUMES)}, got {volumes!r}")
-        self.volume_choice = volumes
+        self.volume_choice = volumes = choice("volumes", volumes, VOLUMES)
         fx = finite_array("x", x)
         fy = finite_array("y", y)
         if fx.ndim != 1 or fx.shape != fy.shape:
@@ -110,9 +109,10 @@ class ScatteredChannel:
         self.sx, self.sy, self.sd, self.kind = sx, sy, sd, kind
         self.parent = np.rint(sidx).astype(np.int64)
         self.parent[:nf] = np.arange(nf)
-        xmin, ymin, wx, wy, ncx, ncy = lat.grid()
-        self.start, self.nbr, self.dxs, self.dys = neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, int(ncx),
-                                                                   int(ncy), lat.L, lat.r2_open)
+        g = ch.geometry
+        self.pairs = PairList(*neighbour_pairs(nf, sx, sy, g.xmin, g.ymin, g.wx, g.wy, g.ncx, g.ncy, g.L,
+                                               lat.r2_open))
+        self.start, self.nbr, self.dxs, self.dys = self.pairs
         self.kernel_sum = kernel_sums(nf, self.start, self.dxs, self.dys, ch.kernel.code, lat.h,
                                       ch.kernel.norm(2) / lat.h**2)
         if volumes == "kernel-sum":
@@ -131,11 +131,6 @@ class ScatteredChannel:
         """Number of neighbours (fluid and wall sources, self excluded) of each fluid particle."""
         return np.diff(self.start)
 
-    def _args(self):
-        ch, lat = self.channel, self.channel.lattice
-        return (self.start, self.nbr, self.dxs, self.dys, lat.B, lat.h, ch.kernel.code, ch.operator.code,
-                ch.consts[3], ch.consts[4], ch.eta2, ch.wall.code)
-
     def laplacian(self, u, uw_bottom=0.0, uw_top=0.0) -> np.ndarray:
         """(L u)_a of every fluid particle, shape (n,); walls move at `uw_bottom`, `uw_top`."""
         u = finite_array("u", u)
@@ -146,14 +141,18 @@ class ScatteredChannel:
         has = self.parent >= 0
         su[has] = u[self.parent[has]]
         out = np.empty(self.n)
-        laplacian_pairs(self.n, self.y, su, self.sd, self.kind, self.source_volumes, *self._args(), uwb, uwt, out)
+        ch = self.channel
+        laplacian_pairs(self.n, self.y, su, self.sd, self.kind, self.source_volumes, self.pairs, ch.lattice.B,
+                        ch.pair, ch.walls(uwb, uwt), out)
         return out
 
     def matrix(self, uw_bottom=0.0, uw_top=0.0):
         """The operator as ``(A, r)`` with L u = A u + r: A a CSR matrix (n x n), r shape (n,)."""
         uwb, uwt = finite("uw_bottom", uw_bottom), finite("uw_top", uw_top)
+        ch = self.channel
         rows, cols, vals, rhs = laplacian_matrix(self.n, self.y, self.parent, self.sd, self.kind,
-                                                 self.source_volumes, *self._args(), uwb, uwt)
+                                                 self.source_volumes, self.pairs, ch.lattice.B, ch.pair,
+                                                 ch.walls(uwb, uwt))
         return sp.csr_matrix((vals, (rows, cols)), shape=(self.n, self.n)), rhs
 
 

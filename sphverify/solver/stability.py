@@ -41,8 +41,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .._validate import choice
+from ..errors import InputError
 from ..walls._jit import GP_ASM, TAKEDA
-from ._viscous_jit import pair_weight
+from ._viscous_jit import pair_weight_of
 
 __all__ = ["StabilityBound", "stability_bound", "row_stability_bound", "shear_shifts",
            "bulk_laplacian_of_quadratic"]
@@ -87,8 +89,12 @@ class StabilityBound:
 
 
 @njit(error_model="numpy")
-def _weight_table(kcode, ocode, h, dx, fscale, eta2, r2_open, n_max, m_max):
-    """T[n, m + m_max] = w(m dx, n dx) for 0 <= n <= n_max, |m| <= m_max (0 at r = 0 or beyond reach)."""
+def _weight_table(pair, dx, n_max, m_max):
+    """T[n, m + m_max] = w(m dx, n dx) for 0 <= n <= n_max, |m| <= m_max (0 at r = 0 or beyond reach).
+
+    `pair` is the ``_records.PairModel`` of the channel.
+    """
+    r2_open = pair.r2_open
     t = np.zeros((n_max + 1, 2 * m_max + 1))
     for n in range(n_max + 1):
         for m in range(-m_max, m_max + 1):
@@ -96,7 +102,7 @@ def _weight_table(kcode, ocode, h, dx, fscale, eta2, r2_open, n_max, m_max):
             dyp = n * dx
             r2 = dxp * dxp + dyp * dyp
             if r2 > 0.0 and r2 < r2_open:
-                t[n, m + m_max] = pair_weight(kcode, ocode, dxp, r2, h, fscale, eta2)
+                t[n, m + m_max] = pair_weight_of(pair, dxp, r2)
     return t
 
 
@@ -106,6 +112,7 @@ def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=No
     Parameters
     ----------
     channel : Channel
+        The lattice, models and eta2 (``sphverify.solver.discrete.Channel``).
     row_shift : array_like, optional
         Shape (ny,): x displacement :math:`s_j` of each lattice row (a sheared lattice,
         ghosts and Takeda images following their rows). Default: unsheared.
@@ -125,13 +132,10 @@ def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=No
     InputError
         `method` unknown, ``table`` with shifts, or `row_shift` of the wrong shape.
     """
-    from ..errors import InputError
-
     sheared = row_shift is not None or any(float(s) != 0.0 for s in wall_shift)
     if method is None:
         method = "probe" if sheared else "table"
-    if method not in ("table", "probe"):
-        raise InputError(f"unknown `method` {method!r}; valid: table, probe")
+    choice("method", method, ("table", "probe"))
     if method == "table" and sheared:
         raise InputError("`method` 'table' is for the unsheared lattice; use 'probe' with shifts")
     lat = channel.lattice
@@ -148,12 +152,11 @@ def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=No
 def _table_blocks(channel):
     """(kx, matrix) per x-wavenumber from the tabulated pair weight (the unsheared lattice)."""
     lat = channel.lattice
-    kcode, ocode, wall_code = (int(v) for v in channel.consts[:3])
-    fscale, c, eta2 = channel.consts[3:]
+    wall_code, c = channel.wall.code, channel.pair.prefactor
     ny, nx, dx = lat.ny, lat.nx, lat.dx
     m_max = int(math.floor(lat.reach / dx))
     n_max = 2 * ny + m_max + 1
-    table = _weight_table(kcode, ocode, lat.h, dx, fscale, eta2, lat.r2_open, n_max, m_max)
+    table = _weight_table(channel.pair, dx, n_max, m_max)
     a = np.arange(ny)[:, None]
     b = np.arange(ny)[None, :]
     m = np.arange(-m_max, m_max + 1)
@@ -267,10 +270,9 @@ def bulk_laplacian_of_quadratic(channel) -> float:
     operator, kernel, dx/h and eta2, printed next to every kinetic-energy result.
     """
     lat = channel.lattice
-    kcode, ocode = int(channel.consts[0]), int(channel.consts[1])
-    fscale, c, eta2 = channel.consts[3:]
+    c = channel.pair.prefactor
     m_max = int(math.floor(lat.reach / lat.dx))
-    table = _weight_table(kcode, ocode, lat.h, lat.dx, fscale, eta2, lat.r2_open, m_max, m_max)
+    table = _weight_table(channel.pair, lat.dx, m_max, m_max)
     n = np.arange(m_max + 1, dtype=float)
     both = np.where(n > 0, 2.0, 1.0)             # rows +n and -n
     return float(-0.5 * c * lat.volume * np.sum(both[:, None] * (n[:, None] * lat.dx) ** 2 * table))

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from .takeda_rows import takeda_row_coefficients
+from ._records import stop_rule, time_step
 from ._rows_jit import row_laplacian, run_rows
 
 __all__ = ["ParticleState", "RowState", "SOLVERS", "TAKEDA_FORMS"]
@@ -46,7 +47,7 @@ class ParticleState:
         col = np.tile(np.arange(lat.nx), lat.ny)
         sign = np.where((col + self.row) % 2 == 0, 1.0, -1.0)
         self.u = np.ascontiguousarray(np.asarray(u_rows, dtype=float)[self.row] + checkerboard * sign)
-        self.ffp_x = channel.ffp[0].copy()
+        self.ffp_x = channel.ffp.x.copy()
 
     def kinetic_energy(self) -> float:
         return 0.5 * self.channel.lattice.volume * float(np.sum(self.u * self.u))
@@ -94,18 +95,18 @@ class RowState:
         self.u = np.ascontiguousarray(np.asarray(u_rows, dtype=float) + checkerboard * sign)
         self.s = np.zeros(lat.ny)
         self.s_wall = np.zeros(2)
-        ffp_y = channel.ffp[1]
+        ffp_y = channel.ffp.y
         self.ffp_depth = np.unique(-ffp_y[ffp_y < 0])        # depths of the FFP rows (both walls)
-        self.geom = np.array([lat.B, lat.dx, lat.reach, lat.r2_open, lat.h, lat.volume])
 
     def kinetic_energy(self) -> float:
         lat = self.channel.lattice
         return 0.5 * lat.volume * lat.nx * float(np.sum(self.u * self.u))
 
     def advance(self, steps, uw, nu, G, dt, e0, tol, nc, energy, offset):
-        return run_rows(self.u, self.s, self.y, self.s_wall, self.ffp_depth, self.kappa, self.geom,
-                        self.channel.consts, uw[0], uw[1], nu, G, dt, self.channel.lattice.nx,
-                        steps, e0, tol, nc, energy, offset)
+        ch = self.channel
+        return run_rows(self.u, self.s, self.y, self.s_wall, self.ffp_depth, self.kappa, ch.geometry, ch.pair,
+                        ch.walls(*uw), time_step(nu, G, dt), stop_rule(steps, e0, tol, nc), ch.lattice.nx,
+                        energy, offset)
 
     def row_velocity(self) -> np.ndarray:
         return self.u.copy()
@@ -115,12 +116,9 @@ class RowState:
 
     def laplacian(self, uw):
         """(L u)_j of every row and the two wall fluxes at the current state."""
-        lat, g = self.channel.lattice, self.geom
-        kcode, ocode, wall_code = (int(v) for v in self.channel.consts[:3])
-        fscale, c, eta2 = self.channel.consts[3:]
-        out, flux = np.empty(lat.ny), np.zeros(2)
-        row_laplacian(self.u, self.s, self.y, g[0], g[1], g[2], g[3], kcode, ocode, wall_code, g[4],
-                      fscale, eta2, c, g[5], float(uw[0]), float(uw[1]), self.s_wall, self.ffp_depth,
+        ch = self.channel
+        out, flux = np.empty(ch.lattice.ny), np.zeros(2)
+        row_laplacian(self.u, self.s, self.y, ch.geometry, ch.pair, ch.walls(*uw), self.s_wall, self.ffp_depth,
                       self.kappa, out, flux)
         return out, flux
 

@@ -16,8 +16,7 @@ import numpy as np
 import pytest
 
 from sphverify.scenes import SCENES, CouetteScene
-from sphverify.solver._step_jit import (STAT_BUILDS, STAT_FLUID_CANDIDATES, STAT_LONGEST, STAT_SIZE, STAT_STEPS,
-                                        STAT_WALL_CANDIDATES, STAT_WALL_PARTICLES)
+from sphverify.solver._records import new_stats
 from sphverify.solver.discrete import Channel, Skips
 
 H, RATIO, STEPS, ROUNDS = 0.02, 0.5, 20, 3
@@ -41,7 +40,7 @@ def _runner(scene, wall, skips, steps):
 
     def setup():
         state["x"], state["u"], state["ffp_x"] = x0.copy(), sc.steady(y).astype(float), ch.ffp[0].copy()
-        state["stats"] = np.zeros(STAT_SIZE, dtype=np.int64)
+        state["stats"] = new_stats()
         energy = np.empty(steps + 1)
         return (state["x"], y, state["u"], state["ffp_x"], (sc.U_bottom, sc.U_top), sc.nu, sc.G, dt, steps,
                 1.0, 0.0, sc.nc, energy, 0, state["stats"]), {}
@@ -76,11 +75,11 @@ def _bench(benchmark, scene, wall, skips, steps=STEPS, rounds=ROUNDS):
         scene=scene, wall=wall, steps=steps, particles=n,
         us_per_particle_step=st.mean / (steps * n) * 1e6, min_us_per_particle_step=st.min / (steps * n) * 1e6,
         max_rel_diff=rel, max_x_diff=gap,
-        builds=int(s[STAT_BUILDS]), steps_per_build=float(s[STAT_STEPS] / s[STAT_BUILDS]),
-        longest_build=int(s[STAT_LONGEST]),
-        fluid_candidates_per_particle=float(s[STAT_FLUID_CANDIDATES] / (s[STAT_STEPS] * n)),
-        wall_loop_particles_per_step=float(s[STAT_WALL_PARTICLES] / s[STAT_STEPS]),
-        wall_candidates_per_step=float(s[STAT_WALL_CANDIDATES] / s[STAT_STEPS]))
+        builds=int(s["builds"]), steps_per_build=float(s["steps"] / s["builds"]),
+        longest_build=int(s["longest"]),
+        fluid_candidates_per_particle=float(s["fluid_candidates"] / (s["steps"] * n)),
+        wall_loop_particles_per_step=float(s["wall_particles"] / s["steps"]),
+        wall_candidates_per_step=float(s["wall_candidates"] / s["steps"]))
     return state
 
 

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from sphverify.scenes import SCENES
+from sphverify.solver._records import stop_rule, time_step
 from sphverify.solver._step_jit import evaluate, run
 from sphverify.solver.discrete import Channel
 
@@ -67,7 +68,7 @@ def test_bench_one_viscous_evaluation(benchmark, op, wall):
     x, y, _ = ch.lattice.fluid()
     u = y.copy()                                   # Couette: L u = 0 in the bulk of the unsheared lattice
     out, flux = np.empty(y.size), np.zeros(2)
-    args = (x, y, u, *ch.ffp, ch.geom, ch.consts, 0.0, 1.0, out, flux)
+    args = (x, y, u, ch.ffp, ch.geometry, ch.pair, ch.walls(0.0, 1.0), out, flux)
     benchmark.pedantic(evaluate, args=args, rounds=10, iterations=1, warmup_rounds=1)
     bulk = (y > 3 * H) & (y < 1 - 3 * H)
     assert np.abs(out[bulk]).max() < 1e-9
@@ -97,8 +98,9 @@ def test_bench_twenty_steps(benchmark, wall):
     def setup():
         state["x"], state["u"], state["ffp_x"] = x0.copy(), sc.steady(y).astype(float), ch.ffp[0].copy()
         energy = np.empty(STEPS + 1)
-        return (state["x"], y, state["u"], state["ffp_x"], ch.ffp[1], ch.ffp[2], ch.geom, ch.consts,
-                sc.U_bottom, sc.U_top, sc.nu, sc.G, dt, STEPS, 1.0, 0.0, sc.nc, energy, 0), {}
+        return (state["x"], y, state["u"], ch.ffp._replace(x=state["ffp_x"]), ch.geometry, ch.pair,
+                ch.walls(sc.U_bottom, sc.U_top), time_step(sc.nu, sc.G, dt), stop_rule(STEPS, 1.0, 0.0, sc.nc),
+                energy, 0), {}
 
     run(*setup()[0])                               # warm the JIT
     steps, bad_step, _, _ = benchmark.pedantic(run, setup=setup, rounds=3, iterations=1)

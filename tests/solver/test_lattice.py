@@ -103,16 +103,14 @@ def test_compiled_pair_loop_matches_its_python_function():
     x, y, _ = lat.fluid()
     x = x + 0.37 * y          # sheared
     u = Quadratic().value(y)
-    g, cst = ch.geom, ch.consts
-    sx, sy, su, sd, kind = build_sources(int(cst[2]), x, y, u, lat.B, lat.reach, *ch.ffp, 0.0, 0.2)
+    sx, sy, su, sd, kind = build_sources(ch.wall.code, x, y, u, lat.B, lat.reach, *ch.ffp, 0.0, 0.2)
     xmin, ymin, wx, wy, ncx, ncy = lat.grid()
     order, start = sort_into_cells(sx, sy, xmin, ymin, wx, wy, ncx, ncy)
     outs = []
     for fn in (laplacian_sources, laplacian_sources.py_func):
         out, flux = np.empty(x.size), np.zeros(2)
-        fn(x.size, sx[order], sy[order], su[order], sd[order], kind[order], order, start, ncx, ncy, wx, wy,
-           xmin, ymin, lat.L, lat.B, lat.h, lat.r2_open, int(cst[0]), int(cst[1]), cst[3], cst[4], lat.volume,
-           cst[5], int(cst[2]), 0.0, 0.2, out, flux)
+        fn(x.size, sx[order], sy[order], su[order], sd[order], kind[order], order, start, ch.geometry, ch.pair,
+           ch.walls(0.0, 0.2), out, flux)
         outs.append((out, flux))
     np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=1e-13, atol=1e-12)
     np.testing.assert_allclose(outs[0][1], outs[1][1], rtol=1e-13, atol=1e-12)

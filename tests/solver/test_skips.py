@@ -9,8 +9,8 @@ import pytest
 
 from sphverify.errors import InputError
 from sphverify.scenes import SCENES, CouetteScene, Physics, PoiseuilleScene
-from sphverify.solver._step_jit import (SHIFT_BINS, STAT_BUILDS, STAT_LONGEST, STAT_SIZE, STAT_STEPS,
-                                        STAT_WALL_PARTICLES)
+from sphverify.solver._records import new_stats
+from sphverify.solver._step_jit import SHIFT_BINS
 from sphverify.solver.discrete import Channel, Skips
 
 H, STEPS = 0.1, 200
@@ -36,7 +36,7 @@ def _run(scene, wall, op, skips, steps=STEPS, kernel="gaussian3", noise=1e-3, se
     u = np.ascontiguousarray(sc.steady(y) + noise * rng.standard_normal(y.size))
     ffp_x = ch.ffp[0].copy()
     energy = np.empty(steps + 1)
-    stats = np.zeros(STAT_SIZE, dtype=np.int64)
+    stats = new_stats()
     dt = 0.125 * H * H / sc.nu
     done, bad, _, _ = ch.advance(x, y, u, ffp_x, (sc.U_bottom, sc.U_top), sc.nu, sc.G, dt, steps, 1.0, 0.0,
                                  sc.nc, energy, 0, stats)
@@ -73,7 +73,7 @@ def test_all_skips_on_equal_all_skips_off(scene, wall, op):
         np.testing.assert_array_equal(a, b)
     reused = _run(scene, wall, op, Skips(verlet_skin=BIG_SKIN))
     _assert_same(reused, ref)
-    assert reused[3][STAT_BUILDS] < STEPS / 10                       # the structure was kept
+    assert reused[3]["builds"] < STEPS / 10                       # the structure was kept
 
 
 @pytest.mark.parametrize("skips", [Skips(far_walls=True, body_force=False, positions=False, wall_positions=False),
@@ -106,7 +106,7 @@ def test_resting_particles_skip_positions_and_never_rebuild():
     res = _run(sc, "ffp", "mvt", Skips(verlet_skin=0.0), noise=0.0, steps=50)
     for a, b in zip(res[:3], ref[:3]):
         np.testing.assert_array_equal(a, b)
-    assert np.all(res[1] == 0.0) and res[3][STAT_BUILDS] == 1
+    assert np.all(res[1] == 0.0) and res[3]["builds"] == 1
 
 
 def test_far_wall_skip_leaves_exactly_the_particles_within_reach_of_a_wall():
@@ -118,8 +118,8 @@ def test_far_wall_skip_leaves_exactly_the_particles_within_reach_of_a_wall():
     rows = np.arange(round(sc.B / dx))
     y = (rows + 0.5) * dx
     near_rows = np.count_nonzero(np.minimum(y, sc.B - y) < 3 * H * (1 - 1e-10))
-    assert on[STAT_WALL_PARTICLES] == 10 * near_rows * nx            # 12 rows of 40
-    assert off[STAT_WALL_PARTICLES] > on[STAT_WALL_PARTICLES]
+    assert on["wall_particles"] == 10 * near_rows * nx            # 12 rows of 40
+    assert off["wall_particles"] > on["wall_particles"]
 
 
 @pytest.mark.parametrize("wall", ["gp-asm", "ffp"])
@@ -139,9 +139,9 @@ def test_reused_structure_lasts_as_long_as_the_shear_allows(wall):
     skin = sc.L / n_cells - reach
     lo = skin / ((SHIFT_BINS + 1) / SHIFT_BINS * reach * dt)
     hi = skin / ((reach - dx) * dt) + 1
-    mean = stats[STAT_STEPS] / stats[STAT_BUILDS]
-    assert np.floor(lo) - 1 <= mean and stats[STAT_LONGEST] <= np.ceil(hi)
-    assert np.floor(lo) <= stats[STAT_LONGEST]
+    mean = stats["steps"] / stats["builds"]
+    assert np.floor(lo) - 1 <= mean and stats["longest"] <= np.ceil(hi)
+    assert np.floor(lo) <= stats["longest"]
 
 
 def test_poiseuille_build_lasts_at_least_the_wall_shear_bound():
@@ -151,7 +151,7 @@ def test_poiseuille_build_lasts_at_least_the_wall_shear_bound():
     reach, dt = 3 * H, 0.125 * H * H / sc.nu
     skin = sc.L / int(sc.L // ((reach + 0.1) * (1 + 1e-9))) - reach
     lo = skin / (gamma * (SHIFT_BINS + 1) / SHIFT_BINS * reach * dt)
-    assert res[3][STAT_STEPS] / res[3][STAT_BUILDS] >= np.floor(lo) - 1
+    assert res[3]["steps"] / res[3]["builds"] >= np.floor(lo) - 1
 
 
 def test_plan_refuses_physics_that_contradicts_the_run():

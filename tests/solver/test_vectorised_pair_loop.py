@@ -134,7 +134,7 @@ def test_vectorised_halved_loop_matches_the_one_sided_reference(kernel, wall, op
     outs = []
     for fn in (evaluate, evaluate_reference):
         out, flux = np.empty(y.size), np.zeros(2)
-        fn(x, y, u, ffp_x, ch.ffp[1], ch.ffp[2], ch.geom, ch.consts, 0.0, 0.5, out, flux)
+        fn(x, y, u, ch.ffp._replace(x=ffp_x), ch.geometry, ch.pair, ch.walls(0.0, 0.5), out, flux)
         outs.append((out, flux))
     scale = np.abs(outs[1][0]).max()
     np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=0, atol=1e-13 * scale)
@@ -150,5 +150,5 @@ def test_a_nan_position_or_velocity_reaches_the_result(kernel, bad):
     u = y.copy()
     (x if bad == "x" else u)[37] = math.nan
     out, flux = np.empty(y.size), np.zeros(2)
-    evaluate(x, y, u, *ch.ffp, ch.geom, ch.consts, 0.0, 1.0, out, flux)
+    evaluate(x, y, u, ch.ffp, ch.geometry, ch.pair, ch.walls(0.0, 1.0), out, flux)
     assert np.isnan(out).any()
