@@ -1,12 +1,20 @@
 """Manufactured tangential fields u = (f(y), 0) with exact derivatives."""
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
 from . import _jit
 
-__all__ = ["Field"]
+__all__ = ["Field", "FieldParts"]
+
+#: A field as the compiled code takes it (``Field.parts``): the polynomial coefficients ``poly``
+#: (increasing powers) and the sine terms' amplitudes ``amp``, wavenumbers ``wav`` and phases
+#: ``phase``, each a contiguous float array. The compiled functions take the four arrays as
+#: separate arguments (``*field.parts``).
+FieldParts = namedtuple("FieldParts", ["poly", "amp", "wav", "phase"])
 
 
 @njit(error_model="numpy")
@@ -54,11 +62,11 @@ class Field:
         self.sines = sines
 
     @property
-    def parts(self):
-        """(poly, amplitudes, wavenumbers, phases) as contiguous float arrays."""
+    def parts(self) -> FieldParts:
+        """:data:`FieldParts` (poly, amplitudes, wavenumbers, phases) as contiguous float arrays."""
         s = self.sines
-        return (np.ascontiguousarray(self.poly), np.ascontiguousarray(s[:, 0]),
-                np.ascontiguousarray(s[:, 1]), np.ascontiguousarray(s[:, 2]))
+        return FieldParts(np.ascontiguousarray(self.poly), np.ascontiguousarray(s[:, 0]),
+                          np.ascontiguousarray(s[:, 1]), np.ascontiguousarray(s[:, 2]))
 
     @property
     def is_polynomial(self) -> bool:
@@ -72,7 +80,7 @@ class Field:
         return out.reshape(ya.shape) if ya.ndim else float(out[0])
 
     def value(self, y):
-        """f(y)."""
+        """f(y) for array_like `y` (any shape; a float for a scalar)."""
         return self._eval(_map_value, y)
 
     __call__ = value

@@ -45,15 +45,33 @@ class Kernel:
 
     # ------------------------------------------------------------------ shape
     def shape(self, q):
-        """w(q) for array_like q >= 0."""
+        """w(q), shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0 (a float for a scalar).
+        """
         return self._map(self._w, q)
 
     def shape_derivative(self, q):
-        """w'(q)."""
+        """w'(q), shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0.
+        """
         return self._map(self._dw, q)
 
     def shape_derivative_over_q(self, q):
-        """w'(q) / q, finite at q = 0."""
+        """w'(q) / q, finite at q = 0; shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0.
+        """
         return self._map(self._dw_over_q, q)
 
     @staticmethod
@@ -66,18 +84,44 @@ class Kernel:
 
     # ---------------------------------------------------------------- dimensional
     def norm(self, dim: int = 2) -> float:
-        """The normalisation sigma_d such that the integral of W over R^d is 1."""
+        """The normalisation sigma_d such that the integral of W over R^d is 1.
+
+        Parameters
+        ----------
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
         if dim not in _DIMS:
             raise ValueError(f"`dim` must be one of {_DIMS}, got {dim!r}")
         return self.sigma[dim]
 
     def w(self, s, h, dim: int = 2):
-        """W(s, h) in `dim` dimensions; shape of `s`."""
+        """W(s, h) in `dim` dimensions; shape of `s`.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances >= 0, in the units of `h`.
+        h : float
+            Smoothing length, > 0.
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
         h = positive("h", h)
         return self.norm(dim) / h**dim * self.shape(np.asarray(s, dtype=float) / h)
 
     def dwds(self, s, h, dim: int = 2):
-        """dW/ds(s, h)."""
+        """dW/ds(s, h); shape of `s`.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances >= 0, in the units of `h`.
+        h : float
+            Smoothing length, > 0.
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
         h = positive("h", h)
         return self.norm(dim) / h ** (dim + 1) * self.shape_derivative(np.asarray(s, dtype=float) / h)
 
@@ -97,7 +141,13 @@ class Kernel:
         return self.norm(dim) / h ** (dim + 2) * self.shape_derivative_over_q(np.asarray(s, dtype=float) / h)
 
     def radius(self, h) -> float:
-        """Support radius ``support * h`` (inf for unbounded kernels)."""
+        """Support radius ``support * h`` (inf for unbounded kernels).
+
+        Parameters
+        ----------
+        h : float
+            Smoothing length, > 0.
+        """
         return self.support * positive("h", h)
 
     def __repr__(self):

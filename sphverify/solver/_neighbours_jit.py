@@ -19,6 +19,25 @@ def cell_of(x, y, xmin, ymin, wx, wy, ncx, ncy):
 
 
 @njit(error_model="numpy")
+def wrapped_cell(cx, cy, ncx, ncy, L):
+    """``(cell, shift)`` of cell column `cx`, row `cy`: cx wrapped periodically into 0..ncx-1.
+
+    ``shift`` is the x offset of the periodic image (-L, 0 or +L) to add to the cell's
+    sources; ``cell`` is -1 when row `cy` lies outside the grid (y is open).
+    """
+    if cy < 0 or cy >= ncy:
+        return -1, 0.0
+    shift = 0.0
+    if cx < 0:
+        cx += ncx
+        shift = -L
+    elif cx >= ncx:
+        cx -= ncx
+        shift = L
+    return cy * ncx + cx, shift
+
+
+@njit(error_model="numpy")
 def sort_into_cells(sx, sy, xmin, ymin, wx, wy, ncx, ncy):
     """Counting sort of the sources by cell.
 

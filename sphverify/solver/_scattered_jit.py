@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from ..kernels._jit import shape, shape_derivative_over_q
-from ._neighbours_jit import sort_into_cells
+from ._neighbours_jit import sort_into_cells, wrapped_cell
 from ._viscous_jit import pair_weight_of
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
@@ -39,19 +39,10 @@ def _scan(a, sx, sy, order, cstart, xmin, ymin, wx, wy, ncx, ncy, L, r2_open, fi
     cx0 = min(max(int((xa - xmin) / wx), 0), ncx - 1)
     cy0 = min(max(int((ya - ymin) / wy), 0), ncy - 1)
     for oy in range(-1, 2):
-        cy = cy0 + oy
-        if cy < 0 or cy >= ncy:
-            continue
         for ox in range(-1, 2):
-            cx = cx0 + ox
-            shift = 0.0
-            if cx < 0:
-                cx += ncx
-                shift = -L
-            elif cx >= ncx:
-                cx -= ncx
-                shift = L
-            cell = cy * ncx + cx
+            cell, shift = wrapped_cell(cx0 + ox, cy0 + oy, ncx, ncy, L)
+            if cell < 0:
+                continue
             for p in range(cstart[cell], cstart[cell + 1]):
                 b = order[p]
                 if b == a:

@@ -25,6 +25,7 @@ from numba import njit, uint64
 from ..kernels._jit import shape_derivative_over_q
 from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_over_q_sq
 from ..operators._jit import MVT, direction_weight
+from ._neighbours_jit import wrapped_cell
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
 #: Relative shrink of the squared support radius that decides the edge pairs.
@@ -110,19 +111,10 @@ def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, geometry, pair, wa
             fb = 0.0
             ft = 0.0
             for oy in range(-1, 2):
-                cy = cy0 + oy
-                if cy < 0 or cy >= ncy:
-                    continue
                 for ox in range(-1, 2):
-                    cx = cx0 + ox
-                    shift = 0.0
-                    if cx < 0:
-                        cx += ncx
-                        shift = -L
-                    elif cx >= ncx:
-                        cx -= ncx
-                        shift = L
-                    cell = cy * ncx + cx
+                    cell, shift = wrapped_cell(cx0 + ox, cy0 + oy, ncx, ncy, L)
+                    if cell < 0:
+                        continue
                     for q in range(start[cell], start[cell + 1]):
                         if q == p:
                             continue

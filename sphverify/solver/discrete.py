@@ -131,7 +131,7 @@ class Channel:
     def reuse_cells(self, skin):
         """Number of x cells of the reused neighbour structure with x skin >= `skin` (``run_plan``).
 
-        Cells of width L / n >= (interaction radius + skin) (1 + 1e-9).
+        Cells of width L / n >= (interaction radius + skin) (1 + 1e-9); `skin` is a length >= 0.
 
         Raises
         ------
@@ -155,8 +155,9 @@ class Channel:
 
         A part is left out only if its skip is on and the scene's physics says
         it is nil; that claim is checked against the run's values: `G` (body
-        force) and the wall velocities. Particles declared at rest still move
-        if the initial velocities `u` are not all zero (a perturbed start).
+        force) and the wall velocities `uw_bottom`, `uw_top`. Particles declared at
+        rest still move if the initial velocities `u` (array_like or None) are not
+        all zero (a perturbed start).
 
         Raises
         ------
@@ -200,7 +201,7 @@ class Channel:
                         time_step(nu, G, dt), stop_rule(steps, e0, tol, nc), energy, offset, plan, stats)
 
     def laplacian(self, x, u, uw_bottom=0.0, uw_top=0.0, ffp_x=None):
-        """(L u)_a of every fluid particle (lattice order) and the two wall fluxes.
+        """(L u)_a of every fluid particle (lattice order) and the two wall fluxes (``_step_jit.evaluate``).
 
         `x` are the fluid x positions (the lattice's y are fixed), `u` their velocities;
         `ffp_x` the current x of the fixed wall particles (default: on the lattice).
@@ -231,6 +232,12 @@ def discrete_laplacian(field, wall, operator, kernel, h, dx_over_h, *, Uw=0.0, U
     ----------
     field : str or Field
         The manufactured field (``FIELDS`` id or object).
+    wall, operator, kernel, h, dx_over_h, L, B, eta2
+        As for :class:`Channel`.
+    Uw : float
+        Velocity of the wall at y = 0.
+    Uw_top : float, optional
+        Velocity of the wall at y = B (default f(B)).
     row_shift : array_like, optional
         Shape (B/dx,): x displacement of each lattice row (a sheared lattice);
         ghosts keep their fluid particle's x, FFP rows stay on the lattice.

@@ -7,6 +7,7 @@ from numba import njit
 
 from ..fields import _jit as fj
 
+#: Private codes of the wall models (``Wall.code``), the ``wall_code`` of the compiled functions.
 NONE, GP_ASM, GP_U0M, FFP, TAKEDA = 0, 1, 2, 3, 4
 
 
@@ -24,54 +25,54 @@ def takeda_slope(poly, amp, wav, phase, y, Uw):
 
 
 @njit(error_model="numpy")
-def mirror_rule(code, u_mirror, d, Uw, m):
+def mirror_rule(wall_code, u_mirror, d, Uw, m):
     """The velocity a wall model gives a point at distance ``d`` beyond the wall.
 
     ``u_mirror`` is the fluid velocity at the mirror point (distance d inside),
     ``m`` the Takeda slope (u(y) - Uw) / y of the evaluation point. The one home
     of the mirror rules, used by the continuous integrals and the particle solver.
     """
-    if code == GP_ASM:       # ghost at -d carries 2 Uw - u(d)
+    if wall_code == GP_ASM:       # ghost at -d carries 2 Uw - u(d)
         return 2.0 * Uw - u_mirror
-    if code == TAKEDA:       # Uw - (|yp| / y) (u(y) - Uw)
+    if wall_code == TAKEDA:       # Uw - (|yp| / y) (u(y) - Uw)
         return Uw - d * m
     return Uw                # GP-U0M and FFP: the wall velocity
 
 
 @njit(error_model="numpy")
-def offset_extension(code, poly, amp, wav, phase, yp, Uw, m):
+def offset_extension(wall_code, poly, amp, wav, phase, yp, Uw, m):
     """u~(yp) - f(0) at yp < 0, the one home of each wall model's formula.
 
     Written relative to f(0) so that a large constant in the field (or a large
     wall velocity) does not swamp the differences the operators integrate.
     ``m`` is the Takeda slope of the evaluation point (unused otherwise).
     """
-    if code == NONE:         # the field's own formula
+    if wall_code == NONE:         # the field's own formula
         return fj.difference(poly, amp, wav, phase, yp, 0.0)
     # the mirror rule is affine in (velocities, Uw), so it applies to offsets from f(0) as is
     slip = Uw - fj.value(poly, amp, wav, phase, 0.0)
-    u_mirror = fj.difference(poly, amp, wav, phase, -yp, 0.0) if code == GP_ASM else 0.0
-    return mirror_rule(code, u_mirror, -yp, slip, m)
+    u_mirror = fj.difference(poly, amp, wav, phase, -yp, 0.0) if wall_code == GP_ASM else 0.0
+    return mirror_rule(wall_code, u_mirror, -yp, slip, m)
 
 
 @njit(error_model="numpy")
-def extend(code, poly, amp, wav, phase, yp, Uw, m):
+def extend(wall_code, poly, amp, wav, phase, yp, Uw, m):
     """Extended velocity u~(yp) at yp < 0."""
-    return fj.value(poly, amp, wav, phase, 0.0) + offset_extension(code, poly, amp, wav, phase, yp, Uw, m)
+    return fj.value(poly, amp, wav, phase, 0.0) + offset_extension(wall_code, poly, amp, wav, phase, yp, Uw, m)
 
 
 @njit(error_model="numpy")
-def deficit(code, poly, amp, wav, phase, y, yp, Uw, m):
+def deficit(wall_code, poly, amp, wav, phase, y, yp, Uw, m):
     """f(y) - u~(yp) for a source at yp < 0 seen from y, without cancellation."""
     return (fj.difference(poly, amp, wav, phase, y, 0.0)
-            - offset_extension(code, poly, amp, wav, phase, yp, Uw, m))
+            - offset_extension(wall_code, poly, amp, wav, phase, yp, Uw, m))
 
 
 @njit(error_model="numpy")
-def map_extend(code, poly, amp, wav, phase, y, yp, Uw, out):
+def map_extend(wall_code, poly, amp, wav, phase, y, yp, Uw, out):
     for i in range(yp.size):
-        m = takeda_slope(poly, amp, wav, phase, y[i], Uw) if code == TAKEDA else 0.0
-        out[i] = extend(code, poly, amp, wav, phase, yp[i], Uw, m)
+        m = takeda_slope(poly, amp, wav, phase, y[i], Uw) if wall_code == TAKEDA else 0.0
+        out[i] = extend(wall_code, poly, amp, wav, phase, yp[i], Uw, m)
 
 
 @njit(error_model="numpy")

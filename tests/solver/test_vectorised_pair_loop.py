@@ -73,8 +73,8 @@ def test_gaussian_block_weight_is_the_kernels_dw_q(kernel):
     np.testing.assert_allclose(sq, ref, rtol=1e-15, atol=0)
 
 
-@pytest.mark.parametrize("ocode,eta2,plain", [(0, 0.0, True), (0, 1e-4, False), (1, 0.0, False), (1, 1e-4, False)])
-def test_gaussian_pair_weight_matches_pair_weight(ocode, eta2, plain):
+@pytest.mark.parametrize("operator_code,eta2,plain", [(0, 0.0, True), (0, 1e-4, False), (1, 0.0, False), (1, 1e-4, False)])
+def test_gaussian_pair_weight_matches_pair_weight(operator_code, eta2, plain):
     """From r^2 (no square root) it differs from shape_derivative_over_q(sqrt(r^2) / h) only by the rounding of q^2.
 
     q^2 = r^2 / h^2 and (sqrt(r^2) / h)^2 differ by a few ulp, which exp turns into a relative
@@ -87,8 +87,8 @@ def test_gaussian_pair_weight_matches_pair_weight(ocode, eta2, plain):
     r2 = dxp * dxp + dyp * dyp
     keep = (r2 < 0.09 * (1 - 1e-10)) & (r2 > 0)
     for a, b in zip(dxp[keep], r2[keep]):
-        fast = gaussian_pair_weight(ocode, a, b, 1.0 / (h * h), fscale, eta2, plain)
-        ref = pair_weight(1, ocode, a, b, h, fscale, eta2)
+        fast = gaussian_pair_weight(operator_code, a, b, 1.0 / (h * h), fscale, eta2, plain)
+        ref = pair_weight(1, operator_code, a, b, h, fscale, eta2)
         assert fast == pytest.approx(ref, rel=1e-14, abs=0)
 
 
