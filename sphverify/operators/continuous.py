@@ -2,12 +2,11 @@
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
 from .._validate import SCALE_RANGE, check_finite_result, choice, finite, nonnegative_array, scale
-from ..errors import InputError, SphverifyWarning
+from ..errors import InputError
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
 from ..walls import WALLS
@@ -15,7 +14,7 @@ from . import OPERATORS
 from ._gaussian_closed import gaussian_closed
 from ._gaussian_line_jit import line_profile
 from ._polar_jit import polar_profile
-from ._quadrature import gauss_legendre, tolerance
+from ._quadrature import gauss_legendre, raise_order, tolerance
 
 __all__ = ["laplacian", "METHODS"]
 
@@ -106,6 +105,29 @@ def _check_resolvable(h, y):
             f"use a larger h, smaller y, or method 'closed' (Gaussian, polynomial fields)")
 
 
+def _inputs(field, wall, operator, kernel, h, y, Uw, method, tol, order):
+    """The checks of :func:`laplacian`: its resolved models and validated numbers (``(field ... tol)``)."""
+    field = FIELDS.resolve(field, "field")
+    wall = WALLS.resolve(wall, "wall")
+    op = OPERATORS.resolve(operator, "operator")
+    kern = KERNELS.resolve(kernel, "kernel")
+    # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
+    h = scale("h", h)
+    Uw = finite("Uw", Uw)
+    if abs(Uw) > SCALE_RANGE[1]:      # tiny wall velocities are harmless: they enter as f(0) - Uw
+        raise InputError(f"|`Uw`| must be <= {SCALE_RANGE[1]:g}, got {Uw!r}")
+    ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
+    if ya.size and ya.max() > SCALE_RANGE[1]:
+        raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
+                         f"got {ya.max()!r}")
+    choice("method", method, METHODS)
+    tol = tolerance(tol)
+    if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
+                              or not 2 <= order <= 256):
+        raise InputError(f"`order` must be an integer in [2, 256], got {order!r}")
+    return field, wall, op, kern, h, Uw, ya, tol
+
+
 def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol=1e-10, order=None):
     r"""Continuous SPH Laplacian of u = (f(y), 0) next to a flat no-slip wall.
 
@@ -179,24 +201,7 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     .. [2] J. J. Monaghan, Rep. Prog. Phys. 68 (2005) 1703-1759.
     .. [3] A. Souto-Iglesias et al., the seed paper (sections III-V).
     """
-    field = FIELDS.resolve(field, "field")
-    wall = WALLS.resolve(wall, "wall")
-    op = OPERATORS.resolve(operator, "operator")
-    kern = KERNELS.resolve(kernel, "kernel")
-    # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
-    h = scale("h", h)
-    Uw = finite("Uw", Uw)
-    if abs(Uw) > SCALE_RANGE[1]:      # tiny wall velocities are harmless: they enter as f(0) - Uw
-        raise InputError(f"|`Uw`| must be <= {SCALE_RANGE[1]:g}, got {Uw!r}")
-    ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
-    if ya.size and ya.max() > SCALE_RANGE[1]:
-        raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
-                         f"got {ya.max()!r}")
-    choice("method", method, METHODS)
-    tol = tolerance(tol)
-    if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
-                              or not 2 <= order <= 256):
-        raise InputError(f"`order` must be an integer in [2, 256], got {order!r}")
+    field, wall, op, kern, h, Uw, ya, tol = _inputs(field, wall, operator, kernel, h, y, Uw, method, tol, order)
     wall.check(field, ya, Uw)
     flat = np.ascontiguousarray(ya.ravel())
     has_closed = isinstance(kern, Gaussian) and field.is_polynomial
@@ -222,16 +227,9 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
             orders = (n0, n0 + 2, *(m for m in _ADAPTIVE_ORDERS if m > n0 + 2))
         else:
             orders = _ADAPTIVE_ORDERS
-        prev = gauss(orders[0])
-        for n in orders[1:]:
-            out = gauss(n)
-            # Gauss-Legendre converges exponentially here, so the change is the error of prev
-            if np.all(np.abs(out - prev) <= tol * _scale(field, kern, h, flat, out)):
-                break
-            prev = out
-        else:
-            warnings.warn(f"laplacian: method {method!r} did not reach tol={tol:g} at order "
-                          f"{orders[-1]}", SphverifyWarning, stacklevel=2)
+        out = raise_order(gauss, orders,
+                          lambda out, prev: np.all(np.abs(out - prev) <= tol * _scale(field, kern, h, flat, out)),
+                          f"laplacian: method {method!r} did not reach tol={tol:g}")
     else:
         out = gauss(order or _DEFAULT_ORDER)
     return check_finite_result("laplacian", out.reshape(ya.shape))

@@ -33,19 +33,18 @@ References
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 from numba import njit
 
 from .._validate import finite_array, positive
-from ..errors import InputError, SphverifyWarning
+from ..errors import InputError
 from ..kernels import KERNELS
 from ..kernels._jit import shape_derivative_over_q
 from . import OPERATORS
 from ._jit import direction_weight
 from ._polar_jit import graded_edges
-from ._quadrature import gauss_legendre, tolerance
+from ._quadrature import gauss_legendre, raise_order, tolerance
 
 __all__ = ["takeda_coefficient"]
 
@@ -163,14 +162,7 @@ def takeda_coefficient(operator, kernel, h, d, *, tol=1e-12):
         raise InputError(f"`d` must be > 0 (distance from the wall, fluid side); "
                          f"element {idx} is {da[idx]!r}")
     a = np.ascontiguousarray(da.ravel() / h)
-    prev = _profile(op, kern, h, a, _ORDERS[0])
-    for n in _ORDERS[1:]:
-        out = _profile(op, kern, h, a, n)
-        # Gauss-Legendre converges exponentially on these pieces: the change bounds prev's error
-        if np.all(np.abs(out - prev) <= tol * np.abs(out)):
-            break
-        prev = out
-    else:
-        warnings.warn(f"takeda_coefficient did not reach tol={tol:g} at order {_ORDERS[-1]}",
-                      SphverifyWarning, stacklevel=2)
+    out = raise_order(lambda n: _profile(op, kern, h, a, n), _ORDERS,
+                      lambda out, prev: np.all(np.abs(out - prev) <= tol * np.abs(out)),
+                      f"takeda_coefficient did not reach tol={tol:g}")
     return out.reshape(da.shape)
