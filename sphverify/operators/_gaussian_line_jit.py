@@ -57,7 +57,15 @@ def _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, lo, h
 
 
 @njit(error_model="numpy")
-def line_profile(ys, h, cut_q, operator_code, wall_code, poly, amp, wav, phase, Uw, xr, wr, out):
+def line_profile(ys, h, cut_q, operator_code, walls, field, nodes, out):
+    """L(y) at every height ``ys`` (``out``), the y'-integral truncated at ``cut_q * h``.
+
+    `walls` is the ``_records.WallModel``, `field` the ``fields.FieldParts``, `nodes` the
+    Gauss-Legendre (nodes, weights) of each piece.
+    """
+    wall_code, Uw = walls.wall_code, walls.Uw
+    poly, amp, wav, phase = field.poly, field.amp, field.wav, field.phase
+    xr, wr = nodes
     cut = cut_q * h
     for j in range(ys.size):
         y = ys[j]

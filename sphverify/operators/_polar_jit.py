@@ -64,9 +64,18 @@ def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, lo, hi, x
 
 
 @njit(error_model="numpy")
-def polar_point(y, h, radius_q, breaks_q, kernel_code, operator_code, wall_code, poly, amp, wav, phase, Uw,
-                xr, wr, xa, wa):
-    """Integral of (f(y) - u~) g(e) w'(q)/q over the plane, before the factor c sigma / h^4."""
+def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
+    """Integral of (f(y) - u~) g(e) w'(q)/q over the plane, before the factor c sigma / h^4.
+
+    `kernel` is the ``_records.KernelQuadrature``, `walls` the ``WallModel``, `field` the
+    ``fields.FieldParts``, `radial` and `angular` the Gauss-Legendre (nodes, weights) in s (or t)
+    and in the angle.
+    """
+    kernel_code, radius_q, breaks_q = kernel.kernel_code, kernel.radius_q, kernel.breaks_q
+    wall_code, Uw = walls.wall_code, walls.Uw
+    poly, amp, wav, phase = field.poly, field.amp, field.wav, field.phase
+    xr, wr = radial
+    xa, wa = angular
     m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if wall_code == wj.TAKEDA else 0.0
     R = radius_q * h
     hp = 0.5 * math.pi
@@ -109,8 +118,7 @@ def polar_point(y, h, radius_q, breaks_q, kernel_code, operator_code, wall_code,
 
 
 @njit(error_model="numpy")
-def polar_profile(ys, h, radius_q, breaks_q, kernel_code, operator_code, wall_code, poly, amp, wav, phase, Uw,
-                  xr, wr, xa, wa, scale, out):
+def polar_profile(ys, h, kernel, operator_code, walls, field, radial, angular, scale, out):
+    """``out[i] = scale * polar_point(ys[i], ...)`` for every height (arguments as :func:`polar_point`)."""
     for i in range(ys.size):
-        out[i] = scale * polar_point(ys[i], h, radius_q, breaks_q, kernel_code, operator_code, wall_code,
-                                     poly, amp, wav, phase, Uw, xr, wr, xa, wa)
+        out[i] = scale * polar_point(ys[i], h, kernel, operator_code, walls, field, radial, angular)

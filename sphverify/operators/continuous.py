@@ -15,6 +15,7 @@ from ._gaussian_closed import gaussian_closed
 from ._gaussian_line_jit import line_profile
 from ._polar_jit import polar_profile
 from ._quadrature import gauss_legendre, raise_order, tolerance
+from ._records import kernel_quadrature, wall_model
 
 __all__ = ["laplacian", "METHODS"]
 
@@ -47,7 +48,7 @@ def _gaussian_cut(tol: float) -> float:
 def _line(field, wall, op, h, y, Uw, order, tol):
     out = np.empty(y.size)
     xr, wr = gauss_legendre(order)
-    line_profile(y, h, _gaussian_cut(tol), op.code, wall.code, *field.parts, Uw, xr, wr, out)
+    line_profile(y, h, _gaussian_cut(tol), op.code, wall_model(wall, Uw), field.parts, (xr, wr), out)
     return out
 
 
@@ -57,8 +58,8 @@ def _polar(field, wall, op, kern, h, y, Uw, order, tol):
     xa, wa = gauss_legendre(max(order, int(round(1.5 * order))))
     # factor 2: the integrand is even in x', so only theta in [-pi/2, pi/2] is integrated
     scale = 2.0 * op.prefactor(2) * kern.norm(2) / h**4
-    polar_profile(y, h, kern.quadrature_radius, np.asarray(kern.quadrature_breaks, float),
-                  kern.code, op.code, wall.code, *field.parts, Uw, xr, wr, xa, wa, scale, out)
+    polar_profile(y, h, kernel_quadrature(kern), op.code, wall_model(wall, Uw), field.parts, (xr, wr), (xa, wa),
+                  scale, out)
     return out
 
 

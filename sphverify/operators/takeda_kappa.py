@@ -45,6 +45,7 @@ from . import OPERATORS
 from ._jit import direction_weight
 from ._polar_jit import graded_edges
 from ._quadrature import gauss_legendre, raise_order, tolerance
+from ._records import kernel_quadrature
 
 __all__ = ["takeda_coefficient"]
 
@@ -66,12 +67,18 @@ def _angular(operator_code, g0, xg, wg):
 
 
 @njit(error_model="numpy")
-def _reduced(a, radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg):
+def _reduced(a, kernel, operator_code, radial, angular):
     """K(a) of the module docstring, by Gauss-Legendre on pieces of t.
+
+    `kernel` is the ``_records.KernelQuadrature``; `radial` and `angular` the Gauss-Legendre
+    (nodes, weights) in t and on the chord of cos(theta).
 
     The pieces next to t = 0 are graded geometrically from t = a (``_polar_jit.graded_edges``):
     the integrand has branch points (or poles, MCGVT) at t = +-i a, close to the real axis when a << R.
     """
+    kernel_code, radius_q, breaks_q = kernel.kernel_code, kernel.radius_q, kernel.breaks_q
+    xr, wr = radial
+    xg, wg = angular
     if a >= radius_q:
         return 0.0
     T = math.sqrt((radius_q - a) * (radius_q + a))
@@ -92,17 +99,15 @@ def _reduced(a, radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg):
 
 
 @njit(error_model="numpy")
-def _reduced_profile(a, radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg, scale, out):
+def _reduced_profile(a, kernel, operator_code, radial, angular, scale, out):
     for i in range(a.size):
-        out[i] = scale * _reduced(a[i], radius_q, breaks_q, kernel_code, operator_code, xr, wr, xg, wg)
+        out[i] = scale * _reduced(a[i], kernel, operator_code, radial, angular)
 
 
 def _profile(op, kern, h, a, order):
     out = np.empty(a.size)
-    xr, wr = gauss_legendre(order)
-    xg, wg = gauss_legendre(2)
-    _reduced_profile(a, float(kern.quadrature_radius), np.asarray(kern.quadrature_breaks, dtype=float),
-                     kern.code, op.code, xr, wr, xg, wg, op.prefactor(2) * kern.norm(2) / h**2, out)
+    _reduced_profile(a, kernel_quadrature(kern), op.code, gauss_legendre(order), gauss_legendre(2),
+                     op.prefactor(2) * kern.norm(2) / h**2, out)
     return out
 
 

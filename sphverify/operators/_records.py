@@ -1,0 +1,29 @@
+"""The named records the continuous integrators' compiled code takes (module level, for numba).
+
+Compiled functions unpack them into locals at the top; the inner quadrature loops see the
+same scalars and arrays as before. A field enters as ``fields.FieldParts`` (``Field.parts``).
+"""
+from collections import namedtuple
+
+import numpy as np
+
+__all__ = ["KernelQuadrature", "WallModel", "kernel_quadrature", "wall_model"]
+
+#: A kernel as the quadratures need it: its private ``kernel_code``, the radius ``radius_q`` beyond
+#: which it is neglected and the radii ``breaks_q`` where the integrand is split, in units of h
+#: (``Kernel.quadrature_radius``, ``Kernel.quadrature_breaks``).
+KernelQuadrature = namedtuple("KernelQuadrature", ["kernel_code", "radius_q", "breaks_q"])
+
+#: A wall model as the integrands need it: its private ``wall_code`` and the wall velocity ``Uw``.
+WallModel = namedtuple("WallModel", ["wall_code", "Uw"])
+
+
+def kernel_quadrature(kernel) -> KernelQuadrature:
+    """The :data:`KernelQuadrature` of a resolved `kernel` (``Kernel``): int code, float radius, float breaks."""
+    return KernelQuadrature(int(kernel.code), float(kernel.quadrature_radius),
+                            np.asarray(kernel.quadrature_breaks, dtype=float))
+
+
+def wall_model(wall, Uw) -> WallModel:
+    """The :data:`WallModel` of a resolved `wall` (``Wall``) with wall velocity `Uw` (float)."""
+    return WallModel(int(wall.code), float(Uw))
