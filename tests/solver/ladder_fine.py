@@ -14,7 +14,7 @@ import time
 import tracemalloc
 
 from sphverify.scenes import SCENES
-from sphverify.scenes.simulate import simulate
+from sphverify import simulate
 
 LADDER = (0.04, 0.02, 0.01)
 TAU = 0.1

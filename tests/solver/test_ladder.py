@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from sphverify.scenes import CouetteScene, PoiseuilleScene
-from sphverify.scenes.simulate import simulate
+from sphverify import simulate
 
 LADDER = (0.1, 0.05, 0.025)
 P, C = PoiseuilleScene(), CouetteScene()

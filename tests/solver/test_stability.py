@@ -7,7 +7,7 @@ from _independent import bulk_symbol_bound
 
 from sphverify.errors import DivergedError
 from sphverify.solver.discrete import Channel
-from sphverify.scenes.simulate import simulate
+from sphverify import simulate
 from sphverify.solver.stability import stability_bound
 
 H = 0.1
