@@ -64,7 +64,7 @@ def test_fast_exp_loop_compiles_to_vector_code():
 
 
 @pytest.mark.parametrize("kernel", ["gaussian", "gaussian3"])
-def test_gaussian_block_weight_is_the_kernels_dw_q(kernel):
+def test_gaussian_block_weight_is_the_kernels_shape_derivative_over_q(kernel):
     """The q^2 form the loop calls is shape_derivative_over_q itself (to 1e-15 relative) at the same q^2 = q * q."""
     k = KERNELS.resolve(kernel)
     q = np.linspace(1e-3, 2.999, 20_001)
