@@ -107,38 +107,32 @@ class Kernel:
         dim : int
             Dimension, 1, 2 or 3.
         """
-        h = positive("h", h)
-        return self.norm(dim) / h**dim * self.shape(np.asarray(s, dtype=float) / h)
+        return self._scaled(self.shape, s, h, dim, 0)
 
     def dwds(self, s, h, dim: int = 2):
         """dW/ds(s, h); shape of `s`.
 
         Parameters
         ----------
-        s : array_like
-            Distances >= 0, in the units of `h`.
-        h : float
-            Smoothing length, > 0.
-        dim : int
-            Dimension, 1, 2 or 3.
+        s, h, dim
+            As for :meth:`w`.
         """
-        h = positive("h", h)
-        return self.norm(dim) / h ** (dim + 1) * self.shape_derivative(np.asarray(s, dtype=float) / h)
+        return self._scaled(self.shape_derivative, s, h, dim, 1)
 
     def dwds_over_s(self, s, h, dim: int = 2):
         """(1/s) dW/ds(s, h), the radial factor of both viscous operators (negative); shape of `s`.
 
         Parameters
         ----------
-        s : array_like
-            Distances >= 0, in the units of `h`.
-        h : float
-            Smoothing length, > 0.
-        dim : int
-            Dimension, 1, 2 or 3.
+        s, h, dim
+            As for :meth:`w`.
         """
+        return self._scaled(self.shape_derivative_over_q, s, h, dim, 2)
+
+    def _scaled(self, fn, s, h, dim, extra):
+        """sigma_d / h^(dim + extra) * fn(s / h): W (extra 0), dW/ds (1), (1/s) dW/ds (2)."""
         h = positive("h", h)
-        return self.norm(dim) / h ** (dim + 2) * self.shape_derivative_over_q(np.asarray(s, dtype=float) / h)
+        return self.norm(dim) / h ** (dim + extra) * fn(np.asarray(s, dtype=float) / h)
 
     def radius(self, h) -> float:
         """Support radius ``support * h`` (inf for unbounded kernels).
