@@ -20,7 +20,7 @@ class Kernel:
     Subclasses set ``id``, ``label`` (display name), ``support`` (radius in units of h, ``inf`` when
     unbounded), ``breakpoints`` (radii in units of h where ``w`` changes its
     polynomial piece, support edge excluded), ``sigma`` (dict d -> sigma_d)
-    and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_q``
+    and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_over_q``
     (the last is w'(q)/q, finite at q = 0). The support is open: w = w' = 0
     for q >= support, so a pair exactly at the edge does not interact.
     ``code`` is the private integer that compiled loops branch on.
@@ -45,16 +45,34 @@ class Kernel:
 
     # ------------------------------------------------------------------ shape
     def shape(self, q):
-        """w(q) for array_like q >= 0."""
+        """w(q), shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0 (a float for a scalar).
+        """
         return self._map(self._w, q)
 
     def shape_derivative(self, q):
-        """w'(q)."""
+        """w'(q), shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0.
+        """
         return self._map(self._dw, q)
 
     def shape_derivative_over_q(self, q):
-        """w'(q) / q, finite at q = 0."""
-        return self._map(self._dw_q, q)
+        """w'(q) / q, finite at q = 0; shape of `q`.
+
+        Parameters
+        ----------
+        q : array_like
+            Dimensionless radii s / h >= 0.
+        """
+        return self._map(self._dw_over_q, q)
 
     @staticmethod
     def _map(fn, q):
@@ -66,28 +84,64 @@ class Kernel:
 
     # ---------------------------------------------------------------- dimensional
     def norm(self, dim: int = 2) -> float:
-        """The normalisation sigma_d such that the integral of W over R^d is 1."""
+        """The normalisation sigma_d such that the integral of W over R^d is 1.
+
+        Parameters
+        ----------
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
         if dim not in _DIMS:
             raise ValueError(f"`dim` must be one of {_DIMS}, got {dim!r}")
         return self.sigma[dim]
 
     def w(self, s, h, dim: int = 2):
-        """W(s, h) in `dim` dimensions; shape of `s`."""
-        h = positive("h", h)
-        return self.norm(dim) / h**dim * self.shape(np.asarray(s, dtype=float) / h)
+        """W(s, h) in `dim` dimensions; shape of `s`.
+
+        Parameters
+        ----------
+        s : array_like
+            Distances >= 0, in the units of `h`.
+        h : float
+            Smoothing length, > 0.
+        dim : int
+            Dimension, 1, 2 or 3.
+        """
+        return self._scaled(self.shape, s, h, dim, 0)
 
     def dwds(self, s, h, dim: int = 2):
-        """dW/ds(s, h)."""
-        h = positive("h", h)
-        return self.norm(dim) / h ** (dim + 1) * self.shape_derivative(np.asarray(s, dtype=float) / h)
+        """dW/ds(s, h); shape of `s`.
 
-    def f(self, s, h, dim: int = 2):
-        """(1/s) dW/ds, the radial factor of both viscous operators (negative)."""
+        Parameters
+        ----------
+        s, h, dim
+            As for :meth:`w`.
+        """
+        return self._scaled(self.shape_derivative, s, h, dim, 1)
+
+    def dwds_over_s(self, s, h, dim: int = 2):
+        """(1/s) dW/ds(s, h), the radial factor of both viscous operators (negative); shape of `s`.
+
+        Parameters
+        ----------
+        s, h, dim
+            As for :meth:`w`.
+        """
+        return self._scaled(self.shape_derivative_over_q, s, h, dim, 2)
+
+    def _scaled(self, fn, s, h, dim, extra):
+        """sigma_d / h^(dim + extra) * fn(s / h): W (extra 0), dW/ds (1), (1/s) dW/ds (2)."""
         h = positive("h", h)
-        return self.norm(dim) / h ** (dim + 2) * self.shape_derivative_over_q(np.asarray(s, dtype=float) / h)
+        return self.norm(dim) / h ** (dim + extra) * fn(np.asarray(s, dtype=float) / h)
 
     def radius(self, h) -> float:
-        """Support radius ``support * h`` (inf for unbounded kernels)."""
+        """Support radius ``support * h`` (inf for unbounded kernels).
+
+        Parameters
+        ----------
+        h : float
+            Smoothing length, > 0.
+        """
         return self.support * positive("h", h)
 
     def __repr__(self):

@@ -2,13 +2,11 @@
 from __future__ import annotations
 
 import math
-import warnings
-from functools import lru_cache
 
 import numpy as np
 
-from .._validate import SCALE_RANGE, check_finite_result, finite, nonnegative_array, scale
-from ..errors import InputError, SphverifyWarning
+from .._validate import SCALE_RANGE, check_finite_result, choice, finite, nonnegative_array, scale
+from ..errors import InputError
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
 from ..walls import WALLS
@@ -16,6 +14,8 @@ from . import OPERATORS
 from ._gaussian_closed import gaussian_closed
 from ._gaussian_line_jit import line_profile
 from ._polar_jit import polar_profile
+from ._quadrature import gauss_legendre, raise_order, tolerance
+from ._records import kernel_quadrature, wall_model
 
 __all__ = ["laplacian", "METHODS"]
 
@@ -33,11 +33,6 @@ _CALIBRATED = {
 }
 
 
-@lru_cache(maxsize=None)
-def _nodes(n: int):
-    return np.polynomial.legendre.leggauss(n)
-
-
 def _calibrated_order(path: str, tol: float) -> int:
     for t, n in _CALIBRATED[path]:
         if tol >= t:
@@ -52,19 +47,19 @@ def _gaussian_cut(tol: float) -> float:
 
 def _line(field, wall, op, h, y, Uw, order, tol):
     out = np.empty(y.size)
-    xr, wr = _nodes(order)
-    line_profile(y, h, _gaussian_cut(tol), op.code, wall.code, *field.parts, Uw, xr, wr, out)
+    xr, wr = gauss_legendre(order)
+    line_profile(y, h, _gaussian_cut(tol), op.code, wall_model(wall, Uw), field.parts, (xr, wr), out)
     return out
 
 
 def _polar(field, wall, op, kern, h, y, Uw, order, tol):
     out = np.empty(y.size)
-    xr, wr = _nodes(order)
-    xa, wa = _nodes(max(order, int(round(1.5 * order))))
+    xr, wr = gauss_legendre(order)
+    xa, wa = gauss_legendre(max(order, int(round(1.5 * order))))
     # factor 2: the integrand is even in x', so only theta in [-pi/2, pi/2] is integrated
     scale = 2.0 * op.prefactor(2) * kern.norm(2) / h**4
-    polar_profile(y, h, kern.quadrature_radius, np.asarray(kern.quadrature_breaks, float),
-                  kern.code, op.code, wall.code, *field.parts, Uw, xr, wr, xa, wa, scale, out)
+    polar_profile(y, h, kernel_quadrature(kern), op.code, wall_model(wall, Uw), field.parts, (xr, wr), (xa, wa),
+                  scale, out)
     return out
 
 
@@ -109,6 +104,29 @@ def _check_resolvable(h, y):
             f"`y` = {float(y[i])!r} is too far from the wall for `h` = {h!r}: a double resolves offsets "
             f"of {np.finfo(float).eps * float(y[i]):.3g} there, more than {_ROUNDING_LIMIT:g} h; "
             f"use a larger h, smaller y, or method 'closed' (Gaussian, polynomial fields)")
+
+
+def _inputs(field, wall, operator, kernel, h, y, Uw, method, tol, order):
+    """The checks of :func:`laplacian`: its resolved models and validated numbers (``(field ... tol)``)."""
+    field = FIELDS.resolve(field, "field")
+    wall = WALLS.resolve(wall, "wall")
+    op = OPERATORS.resolve(operator, "operator")
+    kern = KERNELS.resolve(kernel, "kernel")
+    # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
+    h = scale("h", h)
+    Uw = finite("Uw", Uw)
+    if abs(Uw) > SCALE_RANGE[1]:      # tiny wall velocities are harmless: they enter as f(0) - Uw
+        raise InputError(f"|`Uw`| must be <= {SCALE_RANGE[1]:g}, got {Uw!r}")
+    ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
+    if ya.size and ya.max() > SCALE_RANGE[1]:
+        raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
+                         f"got {ya.max()!r}")
+    choice("method", method, METHODS)
+    tol = tolerance(tol)
+    if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
+                              or not 2 <= order <= 256):
+        raise InputError(f"`order` must be an integer in [2, 256], got {order!r}")
+    return field, wall, op, kern, h, Uw, ya, tol
 
 
 def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol=1e-10, order=None):
@@ -184,27 +202,7 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     .. [2] J. J. Monaghan, Rep. Prog. Phys. 68 (2005) 1703-1759.
     .. [3] A. Souto-Iglesias et al., the seed paper (sections III-V).
     """
-    field = FIELDS.resolve(field, "field")
-    wall = WALLS.resolve(wall, "wall")
-    op = OPERATORS.resolve(operator, "operator")
-    kern = KERNELS.resolve(kernel, "kernel")
-    # magnitudes within SCALE_RANGE: the kernel factor 1/h^4 times a velocity stays a double
-    h = scale("h", h)
-    Uw = finite("Uw", Uw)
-    if abs(Uw) > SCALE_RANGE[1]:      # tiny wall velocities are harmless: they enter as f(0) - Uw
-        raise InputError(f"|`Uw`| must be <= {SCALE_RANGE[1]:g}, got {Uw!r}")
-    ya = nonnegative_array("y", y, " (distance from the wall, fluid side)")
-    if ya.size and ya.max() > SCALE_RANGE[1]:
-        raise InputError(f"`y` must be <= {SCALE_RANGE[1]:g} (powers of y enter the closed forms); "
-                         f"got {ya.max()!r}")
-    if not isinstance(method, str) or method not in METHODS:
-        raise InputError(f"unknown method {method!r} for `method`; valid: {', '.join(METHODS)}")
-    tol = finite("tol", tol)
-    if not 0.0 < tol < 1.0:
-        raise InputError(f"`tol` must be in (0, 1), got {tol!r}")
-    if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
-                              or not 2 <= order <= 256):
-        raise InputError(f"`order` must be an integer in [2, 256], got {order!r}")
+    field, wall, op, kern, h, Uw, ya, tol = _inputs(field, wall, operator, kernel, h, y, Uw, method, tol, order)
     wall.check(field, ya, Uw)
     flat = np.ascontiguousarray(ya.ravel())
     has_closed = isinstance(kern, Gaussian) and field.is_polynomial
@@ -230,16 +228,9 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
             orders = (n0, n0 + 2, *(m for m in _ADAPTIVE_ORDERS if m > n0 + 2))
         else:
             orders = _ADAPTIVE_ORDERS
-        prev = gauss(orders[0])
-        for n in orders[1:]:
-            out = gauss(n)
-            # Gauss-Legendre converges exponentially here, so the change is the error of prev
-            if np.all(np.abs(out - prev) <= tol * _scale(field, kern, h, flat, out)):
-                break
-            prev = out
-        else:
-            warnings.warn(f"laplacian: method {method!r} did not reach tol={tol:g} at order "
-                          f"{orders[-1]}", SphverifyWarning, stacklevel=2)
+        out = raise_order(gauss, orders,
+                          lambda out, prev: np.all(np.abs(out - prev) <= tol * _scale(field, kern, h, flat, out)),
+                          f"laplacian: method {method!r} did not reach tol={tol:g}")
     else:
         out = gauss(order or _DEFAULT_ORDER)
     return check_finite_result("laplacian", out.reshape(ya.shape))

@@ -313,7 +313,7 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
     takeda : {"images", "integral"}
         With wall ``takeda``: the imaginary particles summed (``images``, as
         Takeda et al.) or their continuous boundary integral
-        :math:`\kappa(d_a)(u_a - U_w)` (``integral``, ``walls.takeda_integral``;
+        :math:`\kappa(d_a)(u_a - U_w)` (``integral``, ``operators.takeda_kappa``;
         row solver). The integral is not exact on linear fields at finite dx/h
         (the lattice sum over the fluid no longer matches it).
 

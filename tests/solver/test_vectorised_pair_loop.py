@@ -1,7 +1,7 @@
 """The vectorised pieces of the halved pair loop: fast_exp, the Gaussian pair weight, the strip sort.
 
 Independent values: ``math.exp`` (the C library's exp) for ``fast_exp``; the kernel's own
-``dw_q`` for the specialised Gaussian weight; the one-sided reference loop
+``shape_derivative_over_q`` for the specialised Gaussian weight; the one-sided reference loop
 (``evaluate_reference``, a different traversal of a different cell grid) for the whole loop.
 """
 import math
@@ -13,8 +13,8 @@ from numba import njit
 from sphverify.fields import Quadratic
 from sphverify.kernels import KERNELS
 from sphverify.kernels._fastexp import FAST_EXP_MIN, fast_exp
-from sphverify.kernels._jit import dw_q
-from sphverify.kernels.gaussian import gaussian_dw_q_sq
+from sphverify.kernels._jit import shape_derivative_over_q
+from sphverify.kernels.gaussian import gaussian_dw_over_q_sq
 from sphverify.solver._neighbours_jit import sort_into_strips
 from sphverify.solver._step_jit import evaluate, evaluate_reference
 from sphverify.solver._viscous_jit import gaussian_pair_weight, pair_weight
@@ -64,18 +64,18 @@ def test_fast_exp_loop_compiles_to_vector_code():
 
 
 @pytest.mark.parametrize("kernel", ["gaussian", "gaussian3"])
-def test_gaussian_block_weight_is_the_kernels_dw_q(kernel):
-    """The q^2 form the loop calls is dw_q itself (to 1e-15 relative) at the same q^2 = q * q."""
+def test_gaussian_block_weight_is_the_kernels_shape_derivative_over_q(kernel):
+    """The q^2 form the loop calls is shape_derivative_over_q itself (to 1e-15 relative) at the same q^2 = q * q."""
     k = KERNELS.resolve(kernel)
     q = np.linspace(1e-3, 2.999, 20_001)
-    sq = np.array([gaussian_dw_q_sq(v * v) for v in q])
-    ref = np.array([dw_q(k.code, v) for v in q])
+    sq = np.array([gaussian_dw_over_q_sq(v * v) for v in q])
+    ref = np.array([shape_derivative_over_q(k.code, v) for v in q])
     np.testing.assert_allclose(sq, ref, rtol=1e-15, atol=0)
 
 
-@pytest.mark.parametrize("ocode,eta2,plain", [(0, 0.0, True), (0, 1e-4, False), (1, 0.0, False), (1, 1e-4, False)])
-def test_gaussian_pair_weight_matches_pair_weight(ocode, eta2, plain):
-    """From r^2 (no square root) it differs from dw_q(sqrt(r^2) / h) only by the rounding of q^2.
+@pytest.mark.parametrize("operator_code,eta2,plain", [(0, 0.0, True), (0, 1e-4, False), (1, 0.0, False), (1, 1e-4, False)])
+def test_gaussian_pair_weight_matches_pair_weight(operator_code, eta2, plain):
+    """From r^2 (no square root) it differs from shape_derivative_over_q(sqrt(r^2) / h) only by the rounding of q^2.
 
     q^2 = r^2 / h^2 and (sqrt(r^2) / h)^2 differ by a few ulp, which exp turns into a relative
     difference of a few ulp times q^2 <= 9: 1e-14 bounds it.
@@ -87,8 +87,8 @@ def test_gaussian_pair_weight_matches_pair_weight(ocode, eta2, plain):
     r2 = dxp * dxp + dyp * dyp
     keep = (r2 < 0.09 * (1 - 1e-10)) & (r2 > 0)
     for a, b in zip(dxp[keep], r2[keep]):
-        fast = gaussian_pair_weight(ocode, a, b, 1.0 / (h * h), fscale, eta2, plain)
-        ref = pair_weight(1, ocode, a, b, h, fscale, eta2)
+        fast = gaussian_pair_weight(operator_code, a, b, 1.0 / (h * h), fscale, eta2, plain)
+        ref = pair_weight(1, operator_code, a, b, h, fscale, eta2)
         assert fast == pytest.approx(ref, rel=1e-14, abs=0)
 
 
@@ -134,7 +134,7 @@ def test_vectorised_halved_loop_matches_the_one_sided_reference(kernel, wall, op
     outs = []
     for fn in (evaluate, evaluate_reference):
         out, flux = np.empty(y.size), np.zeros(2)
-        fn(x, y, u, ffp_x, ch.ffp[1], ch.ffp[2], ch.geom, ch.consts, 0.0, 0.5, out, flux)
+        fn(x, y, u, ch.ffp._replace(x=ffp_x), ch.geometry, ch.pair, ch.walls(0.0, 0.5), out, flux)
         outs.append((out, flux))
     scale = np.abs(outs[1][0]).max()
     np.testing.assert_allclose(outs[0][0], outs[1][0], rtol=0, atol=1e-13 * scale)
@@ -150,5 +150,5 @@ def test_a_nan_position_or_velocity_reaches_the_result(kernel, bad):
     u = y.copy()
     (x if bad == "x" else u)[37] = math.nan
     out, flux = np.empty(y.size), np.zeros(2)
-    evaluate(x, y, u, *ch.ffp, ch.geom, ch.consts, 0.0, 1.0, out, flux)
+    evaluate(x, y, u, ch.ffp, ch.geometry, ch.pair, ch.walls(0.0, 1.0), out, flux)
     assert np.isnan(out).any()
