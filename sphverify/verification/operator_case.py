@@ -1,0 +1,267 @@
+r"""The cases of the bring-your-own-operator protocol: a strip of particles next to a wall at y = 0.
+
+A user's viscous operator is any callable ``operator(case) -> array`` that returns
+:math:`(L u)_a`, the Laplacian of the x-velocity (not :math:`\nu L u`), at every fluid
+particle of `case`, in the order of ``case.fluid``. :func:`operator_case` builds the
+cases; ``sphverify.verification.operator_check.verify_operator`` runs a ladder of them.
+
+Geometry (every length a multiple of dx, so that every pair offset is an exact lattice
+offset):
+
+- fluid at :math:`x = i\,dx` (i symmetric about 0), :math:`y = (j + \tfrac12)dx`, j >= 0,
+  velocity :math:`u = U_w + f(y)`, v = 0, volume dx^2, mass rho0 dx^2, density rho0;
+- fixed wall particles at :math:`x = i\,dx`, :math:`y = -(k + \tfrac12)dx`,
+  :math:`k = 0 \dots \lceil \mathrm{radius}/dx\rceil - 1`, with the wall velocity
+  :math:`(U_w, 0)`; codes that mirror (ghosts, Takeda) ignore them and use
+  ``case.wall_y = 0``;
+- probes: the fluid particles of the column x = 0 from y = dx/2 up to at least
+  3 radius, sorted by y;
+- the strip reaches ``margin * radius + dx`` beyond the probe column in x and beyond the
+  highest probe in y; with ``periodic=True`` it is x-periodic instead,
+  :math:`x \in [-P/2, P/2)`, P the smallest multiple of 2 dx with P >= 2 margin radius.
+
+Everything that depends only on the lattice (the integer offsets, the probe indices) is
+built once per (radius/dx, margin, periodic) and cached; the arrays of a case are fresh,
+float64, C-contiguous and read-only on every call.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .._validate import finite, flag, positive
+from ..errors import InputError
+from ..fields import FIELDS, Field
+from ..kernels import KERNELS, Kernel
+from ..solver.lattice import UNBOUNDED_CUTOFF
+
+__all__ = ["Particles", "OperatorCase", "operator_case", "interaction_radius", "PROBE_REACH"]
+
+#: The probe column reaches at least this many interaction radii above the wall.
+PROBE_REACH = 3.0
+
+#: Largest number of fluid particles of one strip (a guard against dx/h -> 0).
+MAX_STRIP_PARTICLES = 2_000_000
+
+
+def _frozen(a) -> np.ndarray:
+    out = np.array(a, dtype=np.float64, order="C", copy=True)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class Particles:
+    """One set of particles of a case: float64, C-contiguous, read-only arrays of one length.
+
+    Attributes
+    ----------
+    x, y : ndarray
+        Positions (wall at y = 0, fluid at y > 0).
+    u, v : ndarray
+        Velocity components (fluid: u = Uw + f(y), v = 0; wall particles: the wall velocity).
+    volume, mass, rho : ndarray
+        dx^2, rho0 dx^2 and rho0 for every particle.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    volume: np.ndarray
+    mass: np.ndarray
+    rho: np.ndarray
+
+    def __len__(self) -> int:
+        return self.x.size
+
+    def __repr__(self):
+        return f"Particles(n={len(self)})"
+
+
+@dataclass(frozen=True, eq=False)
+class OperatorCase:
+    """One case of the protocol: what a user's ``operator(case)`` receives.
+
+    Attributes
+    ----------
+    h : float
+        Smoothing length.
+    dx : float
+        Particle spacing (``dx_over_h * h``).
+    radius : float
+        The kernel's interaction radius in length units: ``support * h``, or the solver's
+        cut-off ``UNBOUNDED_CUTOFF * h`` for the untruncated Gaussian. A pair counts only
+        when r < radius.
+    kernel : Kernel
+        The kernel object sphverify uses (``kernel.w(s, h)``, ``kernel.dwds(s, h)``, ...).
+    Uw : float
+        Wall velocity (x-component; the wall is at rest in y).
+    field : Field
+        The manufactured field f; the fluid velocity is ``Uw + f(y)``.
+    eta2 : float
+        Regularisation of the pair factor r^2 / (r^2 + eta2 h^2), in units of h^2.
+    rho0 : float
+        Density of every particle.
+    fluid, wall : Particles
+        Fluid particles and fixed wall particles (see the module docstring).
+    probe : ndarray of int64
+        Indices into `fluid` of the column x = 0, sorted by y (read-only).
+    wall_y : float
+        The wall plane, 0.
+    period : float or None
+        The x-period P of a periodic strip, None for an open one.
+    margin : float
+        The strip's reach beyond the probes, in interaction radii (plus dx).
+    """
+
+    h: float
+    dx: float
+    radius: float
+    kernel: Kernel
+    Uw: float
+    field: Field
+    eta2: float
+    rho0: float
+    fluid: Particles
+    wall: Particles
+    probe: np.ndarray
+    wall_y: float = 0.0
+    period: float | None = None
+    margin: float = 2.0
+
+    @property
+    def slip(self) -> bool:
+        """True when the field does not vanish at the wall (f(0) != 0): a slip test."""
+        return float(self.field.value(0.0)) != 0.0
+
+    def __repr__(self):
+        kind = "open" if self.period is None else f"periodic P={self.period:g}"
+        return (f"OperatorCase(field={self.field.id!r}, kernel={self.kernel.id!r}, h={self.h:g}, dx={self.dx:g}, "
+                f"{len(self.fluid)} fluid, {len(self.wall)} wall, {self.probe.size} probes, {kind})")
+
+
+def interaction_radius(kernel: Kernel) -> float:
+    """The interaction radius in units of h: the support, or ``UNBOUNDED_CUTOFF`` if unbounded."""
+    return kernel.support if math.isfinite(kernel.support) else UNBOUNDED_CUTOFF
+
+
+@dataclass(frozen=True, eq=False)
+class _Strip:
+    """The lattice of a case in units of dx (integer offsets), shared by every h and field."""
+
+    fi: np.ndarray       # fluid column i (x = i dx)
+    fj: np.ndarray       # fluid row j (y = (j + 1/2) dx)
+    wi: np.ndarray       # wall column
+    wk: np.ndarray       # wall row k (y = -(k + 1/2) dx)
+    probe: np.ndarray    # indices into the fluid of the column i = 0, by j
+    period: int | None   # the period in units of dx (None: open)
+
+
+@lru_cache(maxsize=64)
+def _strip(R: float, margin: float, periodic: bool) -> _Strip:
+    """The strip for an interaction radius of R lattice spacings (cached: built once per lattice)."""
+    reach = margin * R + 1.0                              # beyond the probes, in dx
+    jp = max(int(math.ceil(PROBE_REACH * R - 0.5 - 1e-9)), 0)   # highest probe row: (jp + 1/2) >= 3 R
+    ny = jp + int(math.ceil(reach - 1e-9)) + 1
+    if periodic:
+        n = max(int(math.ceil(margin * R - 1e-9)), 1)     # P = 2 n dx >= 2 margin R dx
+        cols = np.arange(-n, n)
+        period = 2 * n
+    else:
+        n = int(math.ceil(reach - 1e-9))
+        cols = np.arange(-n, n + 1)
+        period = None
+    if cols.size * ny > MAX_STRIP_PARTICLES:
+        raise InputError(f"the strip would hold {cols.size * ny} fluid particles (more than "
+                         f"{MAX_STRIP_PARTICLES}): increase `dx_over_h` or decrease `margin`")
+    nk = int(math.ceil(R - 1e-12))
+    fj, fi = np.divmod(np.arange(ny * cols.size), cols.size)
+    fi = cols[fi]
+    wk, wi = np.divmod(np.arange(nk * cols.size), cols.size)
+    wi = cols[wi]
+    probe = np.flatnonzero((fi == 0) & (fj <= jp))
+    probe = probe[np.argsort(fj[probe], kind="stable")]
+    for a in (fi, fj, wi, wk, probe):
+        a.setflags(write=False)
+    return _Strip(fi=fi, fj=fj, wi=wi, wk=wk, probe=probe.astype(np.int64), period=period)
+
+
+def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0,
+                  perturbation=0.0) -> OperatorCase:
+    r"""The :class:`OperatorCase` of one field, kernel and h.
+
+    Parameters
+    ----------
+    field : str or Field
+        The manufactured field f (``FIELDS`` id, e.g. ``"linear"``, or a Field); the fluid
+        moves with u = Uw + f(y).
+    kernel : str or Kernel
+        A ``KERNELS`` id or object; its interaction radius sets the strip.
+    h : float
+        Smoothing length, > 0.
+    dx_over_h : float
+        Particle spacing over h, in (0, 1].
+    Uw : float
+        Wall velocity (x), finite.
+    eta2 : float
+        Pair regularisation, in units of h^2, >= 0 (passed on to the operator).
+    rho0 : float
+        Density, > 0.
+    periodic : bool
+        An x-periodic strip (``case.period`` set) instead of an open one.
+    margin : float
+        Reach of the strip beyond the probes, in interaction radii (plus dx), >= 1.
+    perturbation : float
+        Only 0 (the lattice) in this version.
+
+    Returns
+    -------
+    OperatorCase
+        With fresh read-only arrays.
+
+    Raises
+    ------
+    InputError
+        A bad argument, named in backticks.
+    """
+    field = FIELDS.resolve(field, "field")
+    kernel = KERNELS.resolve(kernel, "kernel")
+    h = positive("h", h)
+    r = positive("dx_over_h", dx_over_h)
+    if r > 1.0:
+        raise InputError(f"`dx_over_h` must be in (0, 1], got {dx_over_h!r}")
+    Uw = finite("Uw", Uw)
+    eta2 = finite("eta2", eta2)
+    if eta2 < 0.0:
+        raise InputError(f"`eta2` must be >= 0 (in units of h^2), got {eta2!r}")
+    rho0 = positive("rho0", rho0)
+    periodic = flag("periodic", periodic)
+    margin = finite("margin", margin)
+    if margin < 1.0:
+        raise InputError(f"`margin` must be >= 1 (interaction radii beyond the probes), got {margin!r}")
+    if finite("perturbation", perturbation) != 0.0:
+        raise InputError(f"`perturbation` > 0 (disordered strips) is not implemented yet, got {perturbation!r}")
+    q = interaction_radius(kernel)
+    strip = _strip(q / r, margin, periodic)
+    return _build_case(strip, field, kernel, h, r * h, q * h, Uw, eta2, rho0, margin)
+
+
+def _build_case(strip: _Strip, field, kernel, h, dx, radius, Uw, eta2, rho0, margin) -> OperatorCase:
+    fy = (strip.fj + 0.5) * dx
+    nf, nw = strip.fi.size, strip.wi.size
+    vol, mass = dx * dx, rho0 * dx * dx
+    fluid = Particles(x=_frozen(strip.fi * dx), y=_frozen(fy), u=_frozen(Uw + field.value(fy)),
+                      v=_frozen(np.zeros(nf)), volume=_frozen(np.full(nf, vol)), mass=_frozen(np.full(nf, mass)),
+                      rho=_frozen(np.full(nf, rho0)))
+    wall = Particles(x=_frozen(strip.wi * dx), y=_frozen(-(strip.wk + 0.5) * dx), u=_frozen(np.full(nw, Uw)),
+                     v=_frozen(np.zeros(nw)), volume=_frozen(np.full(nw, vol)), mass=_frozen(np.full(nw, mass)),
+                     rho=_frozen(np.full(nw, rho0)))
+    probe = strip.probe.copy()
+    probe.setflags(write=False)
+    return OperatorCase(h=h, dx=dx, radius=radius, kernel=kernel, Uw=Uw, field=field, eta2=eta2, rho0=rho0,
+                        fluid=fluid, wall=wall, probe=probe, wall_y=0.0,
+                        period=None if strip.period is None else strip.period * dx, margin=margin)

@@ -1,0 +1,879 @@
+r"""Verify a viscous operator and no-slip wall that sphverify did not write: :func:`verify_operator`.
+
+The protocol (see ``operator_case``): a user's operator is any callable
+``operator(case) -> ndarray`` returning :math:`(L u)_a`, the Laplacian of the x-velocity
+(not :math:`\nu L u`), at every fluid particle of the :class:`OperatorCase`, in the order
+of ``case.fluid``. :func:`verify_operator` runs it on every field x h of a ladder and
+compares what it returns at the probe column with
+
+- the exact Laplacian f''(y): verdicts of the first-row error as h -> 0, layer norms
+  and their rates, the shear defect of the linear field;
+- sphverify's own discrete operators on the same particles (:class:`ReferenceOperator`:
+  every built-in wall ``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda`` and the wall-free
+  ``truncated`` sum, with ``mvt`` and ``mcgvt``): the nearest one, its deviation and the
+  deviation from every other (:class:`BehavesLike`);
+- the wall-free rows alone (y >= 2 radius): which fluid operator it is, its eta2, and a
+  constant factor c (:class:`FluidOperator`);
+- sphverify's continuous Laplacian of the nearest model.
+"""
+from __future__ import annotations
+
+import math
+import traceback
+from dataclasses import dataclass, field as dc_field, replace
+
+import numpy as np
+
+from .._validate import finite, flag, positive
+from ..errors import InputError
+from ..fields import FIELDS, Field
+from ..kernels import KERNELS
+from ..operators import OPERATORS, laplacian
+from ..solver._viscous_jit import EDGE_RTOL
+from ..walls import WALLS
+from ._inputs import ladder
+from ._reference_jit import TRUNCATED, laplacian_at
+from .convergence import ConvergenceFit
+from .norms import ErrorNorms, norm_orders
+from .operator_case import OperatorCase, _build_case, _strip, interaction_radius
+from .verdicts import Verdict, classify
+
+__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "ReferenceOperator",
+           "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS", "REFERENCE_OPERATORS",
+           "MATCH_TOL", "ROUNDOFF"]
+
+#: The wall signatures a user's operator is compared with ("truncated": no wall source at all).
+REFERENCE_WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda", "truncated")
+#: The fluid operators it is compared with.
+REFERENCE_OPERATORS = ("mvt", "mcgvt")
+#: Largest scaled deviation at which two operators count as the same (round-off of the sums).
+MATCH_TOL = 1e-10
+#: An error below ROUNDOFF times the scale |f'(0)|/h + max|f''| counts as exact.
+ROUNDOFF = 1e-12
+#: Rows at least this many interaction radii above the wall are wall-free (fluid operator fit).
+BULK_FROM = 2.0
+#: Range of eta2 (units of h^2) searched when the declared eta2 does not fit.
+ETA2_RANGE = (0.0, 0.25)
+
+
+class OperatorError(InputError):
+    """The user's operator raised, or returned something that is not (L u) at every fluid particle."""
+
+
+class OperatorAssertionError(AssertionError):
+    """A gate of :meth:`OperatorReport.assert_behaves_like` / ``assert_verdict`` failed; ``.report`` has the report."""
+
+    def __init__(self, message: str, report: "OperatorReport"):
+        super().__init__(message)
+        self.report = report
+
+
+def _model_label(wall: str, operator: str) -> str:
+    return f"{wall} × {operator}"
+
+
+MODELS = tuple((w, o) for o in REFERENCE_OPERATORS for w in REFERENCE_WALLS)
+
+
+# ----------------------------------------------------------------------------- references
+def _wall_code(wall: str) -> int:
+    return TRUNCATED if wall == "truncated" else WALLS.resolve(wall, "wall", where=lambda w: w.discrete).code
+
+
+@dataclass(frozen=True, eq=False)
+class _Sorted:
+    """The fluid of a case sorted by y (what every reference evaluation of the case shares)."""
+
+    order: np.ndarray
+    ys: np.ndarray
+
+    @classmethod
+    def of(cls, case: OperatorCase) -> "_Sorted":
+        order = np.argsort(case.fluid.y, kind="stable").astype(np.int64)
+        return cls(order=order, ys=np.ascontiguousarray(case.fluid.y[order]))
+
+
+def _reference(case: OperatorCase, srt: _Sorted, wall: str, operator: str, targets: np.ndarray, *,
+               eta2: float | None = None, edges: bool = False) -> np.ndarray:
+    """sphverify's discrete (L u) at fluid particles `targets` of `case` (``_reference_jit.laplacian_at``)."""
+    op = OPERATORS.resolve(operator, "operator")
+    h, radius = case.h, case.radius
+    eta2 = case.eta2 if eta2 is None else eta2
+    r2_open = radius * radius * (1.0 - EDGE_RTOL)
+    r2_cut = radius * radius * (1.0 + EDGE_RTOL) if edges else r2_open
+    out = np.empty(targets.size)
+    f, w = case.fluid, case.wall
+    laplacian_at(np.ascontiguousarray(targets, dtype=np.int64), f.x, f.y, f.u, f.volume, srt.order, srt.ys,
+                 w.x, w.y, w.volume, 0.0 if case.period is None else float(case.period), _wall_code(wall),
+                 case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
+                 r2_cut, r2_open, radius, case.Uw, out)
+    return out
+
+
+@dataclass(frozen=True)
+class ReferenceOperator:
+    """sphverify's own discrete operator as a protocol operator: ``ReferenceOperator("gp-asm", "mvt")(case)``.
+
+    Parameters
+    ----------
+    wall : str
+        One of :data:`REFERENCE_WALLS`.
+    operator : str
+        ``"mvt"`` or ``"mcgvt"``.
+    edges : bool
+        Count the pairs at exactly r = radius too (as a code that rounds them in would).
+    probes_only : bool
+        Evaluate at the probe column only and return 0 elsewhere (``verify_operator`` reads
+        only the probes: a fast stand-in for tests; not a valid operator otherwise).
+
+    Returns (when called) (L u) at every fluid particle of the case, with the case's kernel and eta2.
+    """
+
+    wall: str
+    operator: str
+    edges: bool = False
+    probes_only: bool = False
+
+    def __post_init__(self):
+        _choice("wall", self.wall, REFERENCE_WALLS)
+        _choice("operator", self.operator, REFERENCE_OPERATORS)
+        flag("edges", self.edges)
+        flag("probes_only", self.probes_only)
+
+    def __call__(self, case: OperatorCase) -> np.ndarray:
+        srt = _Sorted.of(case)
+        if not self.probes_only:
+            return _reference(case, srt, self.wall, self.operator, np.arange(len(case.fluid)), edges=self.edges)
+        out = np.zeros(len(case.fluid))
+        out[case.probe] = _reference(case, srt, self.wall, self.operator, case.probe, edges=self.edges)
+        return out
+
+
+def _choice(name, value, allowed):
+    from .._validate import choice
+
+    return choice(name, value, allowed)
+
+
+# ----------------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class FluidOperator:
+    """The wall-free identification: which operator, eta2 and constant factor fit the bulk rows.
+
+    Attributes
+    ----------
+    operator : str or None
+        ``"mvt"`` / ``"mcgvt"`` of the best fit; None when no field has f'' != 0 (nothing to fit).
+    eta2 : float or None
+        The eta2 (units of h^2) of the best fit.
+    eta2_declared : float
+        The eta2 passed to :func:`verify_operator`.
+    factor : float or None
+        c = L_user / L_model (least squares over the bulk rows).
+    residual : float or None
+        max |L_user - c L_model| / scale over the bulk rows.
+    residuals : dict
+        The same residual for each operator (at its best eta2).
+    matched : bool
+        residual <= :data:`MATCH_TOL` (up to the fit of eta2, 1e-8).
+    rows : int
+        Number of bulk probe rows per case used.
+    """
+
+    operator: str | None
+    eta2: float | None
+    eta2_declared: float
+    factor: float | None
+    residual: float | None
+    residuals: dict
+    matched: bool
+    rows: int
+
+    @property
+    def has_factor(self) -> bool:
+        return self.factor is not None and abs(self.factor - 1.0) > 1e-8
+
+    def describe(self) -> str:
+        if self.operator is None:
+            return "not identifiable: no field with f'' != 0 in the wall-free rows"
+        if not self.matched:
+            return (f"neither MVT nor MCGVT: nearest {self.operator.upper()} (eta2 = {self.eta2:.4g}, "
+                    f"c = {self.factor:.6g}) with residual {self.residual:.3g}")
+        s = f"{self.operator.upper()}, eta2 = {self.eta2:.4g}"
+        if abs(self.eta2 - self.eta2_declared) > 1e-6:
+            s += f" (not the declared eta2 = {self.eta2_declared:g})"
+        if self.has_factor:
+            s += f"; returns c·L with c = {self.factor:.10g}: if c is your ν, return L"
+        else:
+            s += ", factor 1"
+        return s + f" (residual {self.residual:.2g})"
+
+
+@dataclass(frozen=True)
+class BehavesLike:
+    """The nearest built-in wall x operator and the deviation from every one.
+
+    Deviations are max over fields, h and probe rows of |L_user / c - L_model| / scale, the
+    scale |f'(0)|/h + max|f''| of each field and h, c the factor of :class:`FluidOperator`.
+
+    Attributes
+    ----------
+    wall, operator : str
+        The nearest model.
+    deviation : float
+        Its deviation.
+    deviations : dict
+        Label ``"wall × operator"`` -> deviation, for every model.
+    equivalent : tuple of str
+        The labels of the models equivalent to the nearest on this lattice (deviation between
+        them <= MATCH_TOL on every field run), the nearest included.
+    classes : tuple of tuple of str
+        Every class of lattice-equivalent models.
+    equivalent_on : dict
+        Field -> labels equal to the nearest on that field alone (e.g. takeda ≡ gp-asm on linear).
+    matched : bool
+        deviation <= MATCH_TOL.
+    edge_pairs : str or None
+        None when the kernel does not jump at its support or the lattice has no pair at
+        r = radius; else ``"not counted"`` (sphverify's rule) or ``"counted"`` (the user's code
+        counts them: its deviation from the nearest model with the edge pairs in).
+    edge_deviation : float or None
+        With the edge pairs counted, the nearest model's deviation.
+    """
+
+    wall: str
+    operator: str
+    deviation: float
+    deviations: dict
+    equivalent: tuple
+    classes: tuple
+    equivalent_on: dict
+    matched: bool
+    edge_pairs: str | None = None
+    edge_deviation: float | None = None
+
+    @property
+    def label(self) -> str:
+        return _model_label(self.wall, self.operator)
+
+    def describe(self) -> str:
+        eq = [e for e in self.equivalent if e != self.label]
+        also = f" (≡ {', '.join(eq)} on this lattice)" if eq else ""
+        if self.matched:
+            return f"behaves like {self.label}{also}, deviation {self.deviation:.2g}"
+        return f"matches no built-in model: nearest {self.label}{also}, deviation {self.deviation:.3g}"
+
+
+#: What each built-in model does to a flow: sphverify's measured results (README), labelled as such.
+FLOW_MEANING = {
+    "gp-asm": "exact on linear fields: plane Couette is accepted exactly (kernels with a continuous derivative "
+              "at the support); Poiseuille energy deviation of order 2 in h (2.7e-2, 7.5e-3, 2.7e-3 at "
+              "h = 0.1, 0.05, 0.025; gaussian3, MVT, dx/h = 0.5)",
+    "takeda": "exact on linear fields like gp-asm; on Poiseuille within 1 % of gp-asm (order 2: 2.67e-2, 7.46e-3, "
+              "2.68e-3 at h = 0.1, 0.05, 0.025)",
+    "gp-u0m": "transmits about half the wall shear stress (shear defect -> 1/2): Couette loses energy at an initial "
+              "rate -3ν/B² that does not shrink with h; Poiseuille energy deviation of order 1 (0.49, 0.23, 0.11 at "
+              "h = 0.1, 0.05, 0.025), 18-41 times gp-asm's",
+    "ffp": "equal to gp-u0m on an unsheared lattice (within 1.25e-4 of max|L| once sheared): half the wall shear is "
+           "lost, Couette loses energy at a rate -3ν/B² independent of h, Poiseuille converges at order 1 only",
+    "truncated": "no wall term at all: the near-wall particles see a one-sided support and no wall shear is "
+                 "transmitted by wall sources (not a wall model; sphverify has no flow results for it)",
+}
+_MCGVT_NOTE = ("with MCGVT the operator's own lattice error dominates at fixed dx/h (bulk bias -1.19 % at dx/h = 0.5 "
+               "with gaussian3; Poiseuille gp-asm stops converging near 1.8e-2)")
+
+
+@dataclass(frozen=True)
+class _Run:
+    """One field x h: the probe rows, the user's values, the exact values and every reference."""
+
+    y: np.ndarray
+    L: np.ndarray
+    exact: np.ndarray
+    scale: float
+    dx: float
+    refs: dict          # (wall, operator) -> probe values
+    edge_refs: dict     # the same with the edge pairs counted (only for kernels that jump)
+    continuous: np.ndarray | None
+
+
+@dataclass(frozen=True, eq=False)
+class OperatorReport:
+    """What :func:`verify_operator` found; print it, or gate on it.
+
+    Attributes
+    ----------
+    name : str
+        The operator's name (``__qualname__`` or repr).
+    kernel : str
+        The kernel id.
+    dx_over_h : float
+    h : tuple of float
+        The ladder, as given.
+    fields : tuple of str
+        The field names, as given (ids, or the ``id`` of a Field object).
+    Uw, eta2, rho0, margin : float
+    periodic : bool
+    fluid : FluidOperator
+        The wall-free identification.
+    behaves_like : BehavesLike
+        The nearest built-in model.
+    notes : tuple of str
+        Everything else the report says (slip tests, self-similarity, edge pairs, factors).
+    """
+
+    name: str
+    kernel: str
+    dx_over_h: float
+    h: tuple
+    fields: tuple
+    Uw: float
+    eta2: float
+    rho0: float
+    periodic: bool
+    margin: float
+    fluid: FluidOperator
+    behaves_like: BehavesLike
+    notes: tuple
+    _runs: dict = dc_field(repr=False)
+    _field_objects: dict = dc_field(repr=False)
+
+    # ------------------------------------------------------------------ lookup
+    def _field(self, field) -> str:
+        key = field if isinstance(field, str) else getattr(field, "id", None)
+        if key not in self.fields:
+            raise InputError(f"unknown field {key!r} for `field`; valid: {', '.join(self.fields)}")
+        return key
+
+    def _h_index(self, h) -> int:
+        h = positive("h", h)
+        for i, hi in enumerate(self.h):
+            if abs(hi - h) <= 1e-12 * hi:
+                return i
+        raise InputError(f"`h` = {h!r} is not on the ladder (within 1e-12 relative); valid: "
+                         f"{', '.join(f'{x:g}' for x in self.h)}")
+
+    def _run(self, field, h) -> _Run:
+        return self._runs[(self._field(field), self._h_index(h))]
+
+    def profile(self, field, h):
+        """``(y, L, exact)`` at the probe column: heights, the operator's values, f''(y).
+
+        Parameters
+        ----------
+        field : str or Field
+            One of the report's fields.
+        h : float
+            One of the ladder's h (matched within 1e-12 relative).
+        """
+        r = self._run(field, h)
+        return r.y.copy(), r.L.copy(), r.exact.copy()
+
+    def scale(self, field, h) -> float:
+        """The scale |f'(0)|/h + max|f''| that the deviations and the round-off floor are relative to."""
+        return self._run(field, h).scale
+
+    def first_row_errors(self, field) -> np.ndarray:
+        """|L - f''| at the first probe row (y = dx/2), per h; below ROUNDOFF x scale set to 0."""
+        key = self._field(field)
+        out = []
+        for i in range(len(self.h)):
+            r = self._runs[(key, i)]
+            e = abs(float(r.L[0] - r.exact[0]))
+            out.append(0.0 if e <= ROUNDOFF * r.scale else e)
+        return np.array(out)
+
+    def verdict(self, field) -> Verdict:
+        """The Verdict (``behaviour``, ``order``, ...) of the first-row error as h -> 0.
+
+        An error below :data:`ROUNDOFF` of the scale |f'(0)|/h + max|f''| counts as exact (0).
+
+        Parameters
+        ----------
+        field : str or Field
+            One of the report's fields.
+        """
+        return classify(np.array(self.h), self.first_row_errors(field), 0.0)
+
+    @property
+    def norms(self) -> dict:
+        """Field -> ``{"h": ..., "norms": (ErrorNorms per h), "rates": {norm: ConvergenceFit}}``.
+
+        Midpoint sums over the probe rows, each row a cell of height dx: L∞ = max|e|,
+        L2 = (Σ e² dx)^½, L1 = Σ |e| dx, with e = L - f'' (round-off floor applied to each e).
+        """
+        out = {}
+        for key in self.fields:
+            ns = []
+            for i in range(len(self.h)):
+                r = self._runs[(key, i)]
+                e = r.L - r.exact
+                e = np.where(np.abs(e) <= ROUNDOFF * r.scale, 0.0, e)
+                ns.append(ErrorNorms(linf=float(np.max(np.abs(e))), l2=float(np.sqrt(np.sum(e * e) * r.dx)),
+                                     l1=float(np.sum(np.abs(e)) * r.dx)))
+            rates = _safe_rates(self.h, ns)
+            out[key] = {"h": self.h, "norms": tuple(ns), "rates": rates}
+        return out
+
+    def shear_defect(self, field, h):
+        """(1/f'(0)) Σ_probe L_j dx for a linear field (f'' = 0), None for other fields.
+
+        The fraction of the wall shear stress the wall model fails to transmit (1/2 for GP-U0M
+        as dx/h -> 0, 0 for GP-ASM). L is divided by the factor c of the fluid identification.
+
+        Parameters
+        ----------
+        field : str or Field
+        h : float
+        """
+        key = self._field(field)
+        f = self._field_objects[key]
+        if not _is_linear(f):
+            return None
+        r = self._run(key, h)
+        return float(np.sum(r.L) * r.dx / self._factor() / float(f.d1(0.0)))
+
+    def deviation(self, wall, operator, field=None) -> float:
+        """Scaled deviation max |L/c - L_model| / scale from one built-in model (over one field, or all)."""
+        _choice("wall", wall, REFERENCE_WALLS)
+        _choice("operator", operator, REFERENCE_OPERATORS)
+        keys = self.fields if field is None else (self._field(field),)
+        c = self._factor()
+        return max(float(np.max(np.abs(r.L / c - r.refs[(wall, operator)])) / r.scale)
+                   for (k, i), r in self._runs.items() if k in keys)
+
+    def continuous_gap(self, field, h):
+        """max |L/c - L_cont| / scale against sphverify's continuous Laplacian of the nearest model (None if none)."""
+        r = self._run(field, h)
+        if r.continuous is None:
+            return None
+        return float(np.max(np.abs(r.L / self._factor() - r.continuous)) / r.scale)
+
+    def _factor(self) -> float:
+        f = self.fluid
+        return f.factor if (f.matched and f.factor) else 1.0
+
+    def flow_meaning(self) -> str:
+        """What the behaviour means for a flow, from the nearest built-in model's measured results."""
+        b = self.behaves_like
+        s = f"like {b.label} (sphverify's measured results for it): {FLOW_MEANING[b.wall]}"
+        if b.operator == "mcgvt":
+            s += f"; {_MCGVT_NOTE}"
+        return s
+
+    # ------------------------------------------------------------------ gates
+    def assert_behaves_like(self, wall, *, operator=None, tol=MATCH_TOL) -> "OperatorReport":
+        """Fail unless the operator equals the built-in `wall` (x `operator`) within `tol`, factor 1.
+
+        Parameters
+        ----------
+        wall : str
+            One of :data:`REFERENCE_WALLS`.
+        operator : str, optional
+            ``"mvt"`` or ``"mcgvt"``; None: either.
+        tol : float
+            Largest scaled deviation, >= 0.
+
+        Raises
+        ------
+        OperatorAssertionError
+            With the table of deviations from every model.
+        """
+        __tracebackhide__ = True
+        _choice("wall", wall, REFERENCE_WALLS)
+        ops = REFERENCE_OPERATORS if operator is None else (_choice("operator", operator, REFERENCE_OPERATORS),)
+        tol = finite("tol", tol)
+        if tol < 0:
+            raise InputError(f"`tol` must be >= 0, got {tol!r}")
+        best = min(ops, key=lambda o: self.behaves_like.deviations[_model_label(wall, o)])
+        dev = self.behaves_like.deviations[_model_label(wall, best)]
+        reasons = []
+        if not dev <= tol:
+            reasons.append(f"deviation from {_model_label(wall, best)} is {dev:.3g} > tol = {tol:g}")
+        if self.fluid.has_factor:
+            reasons.append(f"it returns c·L with c = {self.fluid.factor:.10g} (if c is your ν, return L)")
+        if reasons:
+            from .operator_report import deviation_table
+
+            raise OperatorAssertionError(f"sphverify: {self.name} does not behave like "
+                                         f"{wall}{'' if operator is None else ' × ' + operator}: "
+                                         + "; ".join(reasons) + "\n" + deviation_table(self), self)
+        return self
+
+    def assert_verdict(self, field, behaviour, order=None, *, tol=0.1) -> "OperatorReport":
+        """Fail unless the first-row error of `field` has `behaviour` (and `order` within `tol`).
+
+        Parameters
+        ----------
+        field : str or Field
+        behaviour : str
+            ``"converges"``, ``"stagnates"`` or ``"diverges"``.
+        order : float, optional
+            The expected order (converges: p of h^p, ``inf`` for exact; diverges: p of h^-p).
+        tol : float
+            Allowed |order - expected|.
+
+        Raises
+        ------
+        OperatorAssertionError
+            With the table of h, error and local order.
+        """
+        __tracebackhide__ = True
+        from .verdicts import BEHAVIOURS
+
+        _choice("behaviour", behaviour, BEHAVIOURS)
+        tol = finite("tol", tol)
+        v = self.verdict(field)
+        reason = ""
+        if v.behaviour != behaviour:
+            reason = f"it {v.behaviour}, expected {behaviour}"
+        elif order is not None:
+            order = float(order)
+            got = v.order
+            ok = (got == order) if (math.isinf(order) or got is None or math.isinf(got)) else abs(got - order) <= tol
+            if not ok:
+                reason = f"order {got} differs from {order:g} by more than {tol:g}"
+        if reason:
+            from .asserts import format_table
+
+            raise OperatorAssertionError(f"sphverify: {self.name}, field {self._field(field)}: {reason} "
+                                         f"(first-row error, {v.describe()})\n" + format_table(v.fit), self)
+        return self
+
+    # ------------------------------------------------------------------ rendering
+    def __str__(self) -> str:
+        from .operator_report import text
+
+        return text(self)
+
+    def to_markdown(self) -> str:
+        """The report as Markdown (headline, identification, deviation table, per-field table)."""
+        from .operator_report import markdown
+
+        return markdown(self)
+
+    def to_dict(self) -> dict:
+        """The report as plain JSON-able data."""
+        from .operator_report import as_dict
+
+        return as_dict(self)
+
+    def to_json(self, **kwargs) -> str:
+        """:meth:`to_dict` as JSON text (`kwargs` go to ``json.dumps``)."""
+        import json
+
+        return json.dumps(self.to_dict(), **kwargs)
+
+    def _repr_html_(self) -> str:
+        from .operator_report import html
+
+        return html(self)
+
+
+def _safe_rates(h, ns) -> dict:
+    out = {}
+    for k in ("linf", "l2", "l1"):
+        vals = [n[k] for n in ns]
+        out[k] = None if all(v == 0.0 for v in vals) else norm_orders(h, ns)[k]
+    return out
+
+
+def _is_linear(f: Field) -> bool:
+    return f.is_polynomial and bool(np.all(f.poly[2:] == 0.0)) and f.poly.size >= 2 and f.poly[1] != 0.0
+
+
+# ----------------------------------------------------------------------------- the user's call
+def _call(operator, case: OperatorCase, where: str) -> np.ndarray:
+    try:
+        out = operator(case)
+    except Exception as exc:   # the user's callback: report it with its traceback, never swallow it
+        raise OperatorError(f"`operator` raised {type(exc).__name__} on {where}:\n"
+                            f"{''.join(traceback.format_exception(exc))}") from exc
+    n = len(case.fluid)
+    if not isinstance(out, np.ndarray):
+        raise OperatorError(f"`operator` returned {type(out).__name__} on {where}, expected a numpy array of "
+                            f"shape ({n},): (L u) at every fluid particle")
+    if out.dtype.kind not in "fiu":
+        raise OperatorError(f"`operator` returned an array of dtype {out.dtype} on {where}, expected real numbers")
+    if out.shape != (n,):
+        raise OperatorError(f"`operator` returned shape {out.shape} on {where}, expected ({n},): one value per "
+                            f"fluid particle, in the order of case.fluid")
+    out = np.array(out, dtype=float)
+    bad = ~np.isfinite(out)
+    if bad.any():
+        a = int(np.argmax(bad))
+        raise OperatorError(f"`operator` returned {out[a]!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
+                            f"y = {case.fluid.y[a]:.6g}) on {where}; {int(bad.sum())} non-finite values in all")
+    return out
+
+
+# ----------------------------------------------------------------------------- analysis
+def _fit_factor(U: np.ndarray, M: np.ndarray, S: np.ndarray):
+    mm = float(np.sum((M / S) ** 2))
+    if mm == 0.0:
+        return None, None
+    c = float(np.sum(U * M / S**2)) / mm
+    return c, float(np.max(np.abs(U - c * M) / S))
+
+
+def _identify(bulk_cases, U, S, eta2_declared) -> FluidOperator:
+    """Fit operator, eta2 and c on the wall-free rows (truncated references: no wall reaches them)."""
+    rows = bulk_cases[0][2].size if bulk_cases else 0
+
+    def model(op, e):
+        return np.concatenate([_reference(case, srt, "truncated", op, t, eta2=e) for case, srt, t in bulk_cases])
+
+    if U.size == 0:
+        return FluidOperator(None, None, eta2_declared, None, None, {}, False, rows)
+    best = {}
+    for op in REFERENCE_OPERATORS:
+        c, res = _fit_factor(U, model(op, eta2_declared), S)
+        if c is None:
+            return FluidOperator(None, None, eta2_declared, None, None, {}, False, rows)
+        best[op] = (res, eta2_declared, c)
+    if min(r for r, _, _ in best.values()) > MATCH_TOL:
+        from scipy.optimize import minimize_scalar
+
+        for op in REFERENCE_OPERATORS:
+            def resid(e, op=op):
+                return _fit_factor(U, model(op, e), S)[1]
+
+            fit = minimize_scalar(resid, bounds=ETA2_RANGE, method="bounded", options={"xatol": 1e-10})
+            for e in (float(fit.x), 0.0):
+                c, res = _fit_factor(U, model(op, e), S)
+                if res < best[op][0]:
+                    best[op] = (res, e, c)
+    op = min(best, key=lambda o: best[o][0])
+    res, e, c = best[op]
+    tol = MATCH_TOL if e == eta2_declared else 1e-8
+    return FluidOperator(op, e, eta2_declared, c, res, {o: best[o][0] for o in best}, res <= tol, rows)
+
+
+def _classes(runs, labels, keys) -> tuple:
+    """Classes of models whose mutual deviation is <= MATCH_TOL on every run in `keys`."""
+    classes = []
+    for lab in labels:
+        for cl in classes:
+            ref = cl[0]
+            if all(float(np.max(np.abs(runs[k].refs[lab] - runs[k].refs[ref]))) <= MATCH_TOL * runs[k].scale
+                   for k in keys):
+                cl.append(lab)
+                break
+        else:
+            classes.append([lab])
+    return tuple(tuple(_model_label(*m) for m in cl) for cl in classes)
+
+
+def _kernel_jumps(kernel) -> bool:
+    """True if w'(q)/q does not vanish at the support (the edge pairs matter)."""
+    q = interaction_radius(kernel)
+    jump = abs(float(kernel.shape_derivative_over_q(q * (1.0 - 1e-12))))
+    return jump > 1e-12 * abs(float(kernel.shape_derivative_over_q(0.0)))
+
+
+def _behaves_like(runs, fields, c) -> BehavesLike:
+    keys = list(runs)
+    devs, edevs = {}, {}
+    for m in MODELS:
+        devs[m] = max(float(np.max(np.abs(runs[k].L / c - runs[k].refs[m]))) / runs[k].scale for k in keys)
+        if runs[keys[0]].edge_refs:
+            edevs[m] = max(float(np.max(np.abs(runs[k].L / c - runs[k].edge_refs[m]))) / runs[k].scale
+                           for k in keys)
+    edge_pairs, edge_dev = None, None
+    nearest = min(MODELS, key=lambda m: devs[m])
+    if edevs:
+        lattice_has_edges = any(float(np.max(np.abs(runs[k].edge_refs[m] - runs[k].refs[m]))) > MATCH_TOL
+                                * runs[k].scale for k in keys for m in MODELS)
+        if lattice_has_edges:
+            enearest = min(MODELS, key=lambda m: edevs[m])
+            if edevs[enearest] < devs[nearest]:
+                edge_pairs, edge_dev, nearest = "counted", edevs[enearest], enearest
+            else:
+                edge_pairs, edge_dev = "not counted", edevs[nearest]
+    classes = _classes(runs, MODELS, keys)
+    lab = _model_label(*nearest)
+    equivalent = next(cl for cl in classes if lab in cl)
+    on = {}
+    for f in fields:
+        fk = [k for k in keys if k[0] == f]
+        on[f] = tuple(_model_label(*m) for m in MODELS
+                      if all(float(np.max(np.abs(runs[k].refs[m] - runs[k].refs[nearest]))) <= MATCH_TOL
+                             * runs[k].scale for k in fk))
+    dev = edge_dev if edge_pairs == "counted" else devs[nearest]
+    return BehavesLike(wall=nearest[0], operator=nearest[1], deviation=dev,
+                       deviations={_model_label(*m): devs[m] for m in MODELS}, equivalent=equivalent,
+                       classes=classes, equivalent_on=on, matched=dev <= MATCH_TOL, edge_pairs=edge_pairs,
+                       edge_deviation=edge_dev)
+
+
+def _fields(fields):
+    if isinstance(fields, (str, Field)):
+        fields = (fields,)
+    try:
+        fields = tuple(fields)
+    except TypeError:
+        raise InputError(f"`fields` must be a sequence of field ids or Field objects, got {fields!r}") from None
+    if not fields:
+        raise InputError("`fields` must name at least one field")
+    names, objs = [], {}
+    for f in fields:
+        obj = FIELDS.resolve(f, "fields")
+        name = f if isinstance(f, str) else obj.id
+        if name in objs:
+            raise InputError(f"`fields` names {name!r} twice")
+        names.append(name)
+        objs[name] = obj
+    return tuple(names), objs
+
+
+def _scale(f: Field, y: np.ndarray, h: float) -> float:
+    return abs(float(f.d1(0.0))) / h + float(np.max(np.abs(f.d2(y))))
+
+
+def _name(operator) -> str:
+    return getattr(operator, "__qualname__", None) or getattr(type(operator), "__qualname__", repr(operator))
+
+
+def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("linear", "quadratic", "sine"),
+                    Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0, perturbation=0.0) -> OperatorReport:
+    r"""Run the manufactured-solution suite against a user's viscous operator and wall model.
+
+    For every field f and h of the ladder the operator is called once on the
+    :class:`OperatorCase` (fluid u = Uw + f(y) above a wall at y = 0) and its values at the
+    probe column x = 0 are compared with f''(y), with sphverify's discrete operators on the
+    same particles and with the continuous Laplacian of the nearest one.
+
+    Parameters
+    ----------
+    operator : callable
+        ``operator(case) -> ndarray`` of shape ``(len(case.fluid),)``: (L u)_a, the Laplacian
+        of the x-velocity (not ν L u), at every fluid particle in the order of ``case.fluid``.
+    kernel : str or Kernel
+        The kernel the operator uses (``KERNELS`` id or object); sets the strip and the references.
+    dx_over_h : float
+        Particle spacing over h, in (0, 1].
+    h : sequence of float
+        The ladder of smoothing lengths, >= 2 values, > 0, strictly monotone.
+    fields : sequence of str or Field
+        The manufactured fields (``FIELDS`` ids or objects), distinct.
+    Uw : float
+        Wall velocity; the fluid moves with Uw + f(y).
+    eta2 : float
+        The operator's pair regularisation r^2 / (r^2 + eta2 h^2), in units of h^2, >= 0
+        (PySPH's ``eta=0.01`` and Morris 1997's η = 0.1 h are ``eta2=0.01``).
+    rho0 : float
+        Density of the particles, > 0.
+    periodic : bool
+        x-periodic strips instead of open ones.
+    margin : float
+        The strip's reach beyond the probes, in interaction radii (plus dx), >= 1: 2 covers
+        two chained sums (a wall extrapolation, then the viscous sum).
+    perturbation : float
+        Disordered lattices; only 0 in this version.
+
+    Returns
+    -------
+    OperatorReport
+
+    Raises
+    ------
+    InputError
+        A bad argument, named in backticks.
+    TypeError
+        `operator` not callable.
+    OperatorError
+        The operator raised (its traceback in the message; the exception chained) or returned
+        something that is not a finite real array of one value per fluid particle.
+
+    Notes
+    -----
+    At fixed dx/h the lattice is self-similar: (L u) of the linear field scales exactly like
+    1/h and that of the quadratic field not at all, so their verdicts are decided by one h;
+    the sine field's are not. The fluid operator is identified on the probe rows at least
+    2 radii above the wall, where no wall source reaches (for any wall model with one
+    chained sum).
+    """
+    if not callable(operator):
+        raise TypeError(f"`operator` must be callable as operator(case) -> ndarray, got {type(operator).__name__}")
+    kern = KERNELS.resolve(kernel, "kernel")
+    r = positive("dx_over_h", dx_over_h)
+    if r > 1.0:
+        raise InputError(f"`dx_over_h` must be in (0, 1], got {dx_over_h!r}")
+    hs = ladder("h", h)
+    names, objs = _fields(fields)
+    Uw = finite("Uw", Uw)
+    eta2 = finite("eta2", eta2)
+    if eta2 < 0.0:
+        raise InputError(f"`eta2` must be >= 0 (in units of h^2), got {eta2!r}")
+    rho0 = positive("rho0", rho0)
+    periodic = flag("periodic", periodic)
+    margin = finite("margin", margin)
+    if margin < 1.0:
+        raise InputError(f"`margin` must be >= 1 (interaction radii beyond the probes), got {margin!r}")
+    if finite("perturbation", perturbation) != 0.0:
+        raise InputError(f"`perturbation` > 0 (disordered strips) is not implemented yet, got {perturbation!r}")
+    q = interaction_radius(kern)
+    strip = _strip(q / r, margin, periodic)
+    jumps = _kernel_jumps(kern)
+    runs, bulk_cases, bulk_U, bulk_S = {}, [], [], []
+    notes = []
+    for name in names:
+        f = objs[name]
+        if float(f.value(0.0)) != 0.0:
+            notes.append(f"field {name}: f(0) = {float(f.value(0.0)):.6g} != 0, a slip test (u(0+) != Uw)")
+        for i, hi in enumerate(hs):
+            case = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
+            user = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
+            L_all = _call(operator, user, f"field {name!r}, h = {hi:g}")
+            srt = _Sorted.of(case)
+            probe = case.probe
+            y = case.fluid.y[probe].copy()
+            exact = f.d2(y)
+            S = _scale(f, y, hi)
+            refs = {m: _reference(case, srt, *m, probe) for m in MODELS}
+            edge_refs = {m: _reference(case, srt, *m, probe, edges=True) for m in MODELS} if jumps else {}
+            runs[(name, i)] = _Run(y=y, L=L_all[probe], exact=exact, scale=S, dx=r * hi, refs=refs,
+                                   edge_refs=edge_refs, continuous=None)
+            bulk = probe[y >= BULK_FROM * q * hi]
+            if np.any(f.d2(case.fluid.y[bulk]) != 0.0):
+                bulk_cases.append((case, srt, bulk))
+                bulk_U.append(L_all[bulk])
+                bulk_S.append(np.full(bulk.size, S))
+    U = np.concatenate(bulk_U) if bulk_U else np.empty(0)
+    fluid = _identify(bulk_cases, U, np.concatenate(bulk_S) if bulk_S else np.empty(0), eta2)
+    c = fluid.factor if (fluid.matched and fluid.factor) else 1.0
+    bl = _behaves_like(runs, names, c)
+    # the continuous Laplacian of the nearest model (no continuous form for `truncated` or eta2 > 0)
+    if bl.wall != "truncated" and eta2 == 0.0:
+        for (name, i), run in list(runs.items()):
+            cont = laplacian(objs[name], bl.wall, bl.operator, kern, float(hs[i]), run.y, 0.0)
+            runs[(name, i)] = replace(run, continuous=cont)
+    notes += _notes(fluid, bl, names, objs, eta2)
+    return OperatorReport(name=_name(operator), kernel=kern.id, dx_over_h=r, h=tuple(float(x) for x in hs),
+                          fields=names, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin, fluid=fluid,
+                          behaves_like=bl, notes=tuple(notes), _runs=runs, _field_objects=objs)
+
+
+def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
+    out = []
+    if fluid.has_factor and fluid.matched:
+        out.append(f"FACTOR: the operator returns c·L with c = {fluid.factor:.10g}; if c is your ν, return L "
+                   f"(the comparisons below divide by c)")
+    if fluid.operator is not None and not fluid.matched:
+        out.append(f"FLUID OPERATOR: {fluid.describe()}; the wall comparisons below are not meaningful until the "
+                   f"bulk operator matches")
+    if bl.wall == "truncated":
+        out.append("NO WALL TERM: the operator behaves like a sum over the fluid alone (no wall sources)")
+    if bl.edge_pairs == "counted":
+        out.append("EDGE PAIRS: the operator counts the pairs at exactly r = radius, sphverify does not (a pair counts "
+                   "only when r < radius); with this kernel's jump at the support that is a rounding choice, not an "
+                   f"error (deviation with them counted: {bl.edge_deviation:.2g})")
+    if any(_is_linear(objs[n]) or objs[n].is_polynomial and objs[n].poly.size <= 3 for n in names):
+        out.append("at fixed dx/h the lattice is self-similar: the linear and quadratic verdicts are decided by one h")
+    if eta2 != 0.0:
+        out.append("eta2 > 0: no continuous counterpart; the continuous comparison is left out")
+    for f, labs in bl.equivalent_on.items():
+        extra = [x for x in labs if x not in bl.equivalent]
+        if extra:
+            out.append(f"on {f} alone {bl.label} also equals {', '.join(extra)}")
+    return out
