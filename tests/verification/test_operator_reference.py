@@ -1,0 +1,119 @@
+"""sphverify's compiled reference operators against a brute-force numpy sum written here.
+
+Independent formulas (nothing imported from sphverify but the case builder):
+
+    (L u)_a = c sum_b V_b (u_a - u~_b) g(e_ab) F(r_ab) r^2 / (r^2 + eta2 h^2),
+    F(r) = (1/r) dW/dr = sigma_2 / h^4 * w'(q)/q,  q = r/h,
+    MVT: c = 2, g = 1;  MCGVT: c = 8, g = (dx_ab / r)^2,
+
+a pair counting only when r < radius, decided from the integer lattice offsets
+(n = di^2 + dj^2 < (radius/dx)^2). Wall sources:
+
+- gp-asm / gp-u0m / takeda: the mirror (x_b, -y_b) of every fluid particle b, carrying
+  2 Uw - u_b / Uw / Uw - (y_b / y_a)(u_a - Uw);
+- ffp: the case's wall particles, carrying Uw;
+- truncated: none.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sphverify.verification.operator_case import operator_case
+from sphverify.verification.operator_check import REFERENCE_WALLS, ReferenceOperator
+
+
+def _shape(kernel):
+    """(sigma_2, w'(q)/q, radius in h) written out here."""
+    if kernel == "wendland-c2":      # w = (1 - q/2)^4 (2q + 1), w' = -5 q (1 - q/2)^3
+        return 7.0 / (4.0 * math.pi), lambda q: -5.0 * (1.0 - 0.5 * q) ** 3, 2.0
+    if kernel == "gaussian":         # w = exp(-q^2), cut at 6h
+        return 1.0 / math.pi, lambda q: -2.0 * np.exp(-q * q), 6.0
+    raise ValueError(kernel)
+
+
+def brute_force(case, kernel, wall, operator, eta2=0.0):
+    sigma, dwq, qmax = _shape(kernel)
+    h, dx, Uw = case.h, case.dx, case.Uw
+    R2 = round((qmax * h / dx) ** 2)            # (radius/dx)^2, an integer on these lattices
+    fx, fy, fu, V = case.fluid.x, case.fluid.y, case.fluid.u, case.fluid.volume
+    out = []
+    for a in case.probe:
+        xa, ya, ua = fx[a], fy[a], fu[a]
+        srcs = [(fx, fy, fu, V, np.arange(fx.size) != a)]
+        if wall == "gp-asm":
+            srcs.append((fx, -fy, 2 * Uw - fu, V, np.ones(fx.size, bool)))
+        elif wall == "gp-u0m":
+            srcs.append((fx, -fy, np.full(fx.size, Uw), V, np.ones(fx.size, bool)))
+        elif wall == "takeda":
+            srcs.append((fx, -fy, Uw - (fy / ya) * (ua - Uw), V, np.ones(fx.size, bool)))
+        elif wall == "ffp":
+            w = case.wall
+            srcs.append((w.x, w.y, np.full(w.x.size, Uw), w.volume, np.ones(w.x.size, bool)))
+        total = 0.0
+        for sx, sy, su, sv, keep in srcs:
+            ddx = xa - sx
+            if case.period is not None:
+                ddx = ddx - case.period * np.round(ddx / case.period)
+            di, dj = np.rint(ddx / dx), np.rint((ya - sy) / dx)
+            n = di * di + dj * dj
+            m = keep & (n < R2) & (n > 0)
+            r2 = n[m] * dx * dx
+            q = np.sqrt(r2) / h
+            F = sigma / h**4 * dwq(q) * r2 / (r2 + eta2 * h * h)
+            g = 1.0 if operator == "mvt" else (ddx[m] ** 2 / r2)
+            total += np.sum(sv[m] * (ua - su[m]) * g * F)
+        out.append((2.0 if operator == "mvt" else 8.0) * total)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("kernel", ["wendland-c2", "gaussian"])
+@pytest.mark.parametrize("wall", REFERENCE_WALLS)
+@pytest.mark.parametrize("operator", ["mvt", "mcgvt"])
+def test_reference_equals_brute_force(kernel, wall, operator):
+    eta2 = 0.01 if operator == "mvt" else 0.0
+    for field, periodic in (("sine", False), ("quadratic", True)):
+        case = operator_case(field, kernel=kernel, h=0.05, dx_over_h=0.5, Uw=0.25, eta2=eta2, periodic=periodic)
+        got = ReferenceOperator(wall, operator)(case)[case.probe]
+        want = brute_force(case, kernel, wall, operator, eta2)
+        scale = np.pi / case.h + np.pi**2
+        assert np.max(np.abs(got - want)) <= 1e-12 * scale, (field, periodic)
+
+
+@pytest.mark.parametrize("kernel", ["wendland-c2", "gaussian"])
+def test_probes_only_equals_full_evaluation(kernel):
+    case = operator_case("sine", kernel=kernel, h=0.1)
+    full = ReferenceOperator("takeda", "mcgvt")(case)
+    fast = ReferenceOperator("takeda", "mcgvt", probes_only=True)(case)
+    assert np.array_equal(full[case.probe], fast[case.probe])
+
+
+@pytest.mark.parametrize("kernel", ["wendland-c2", "gaussian"])
+@pytest.mark.parametrize("operator", ["mvt", "mcgvt"])
+def test_linear_field_known_facts(kernel, operator):
+    """gp-asm (and takeda) exact 0 on the linear field, at the wall and in the bulk; gp-u0m shear defect."""
+    defects = []
+    for h in (0.1, 0.05, 0.025):
+        case = operator_case("linear", kernel=kernel, h=h, dx_over_h=0.5)
+        for wall in ("gp-asm", "takeda"):
+            L = ReferenceOperator(wall, operator, probes_only=True)(case)[case.probe]
+            assert np.max(np.abs(L)) <= 1e-13 / h
+        L = ReferenceOperator("gp-u0m", operator, probes_only=True)(case)[case.probe]
+        defects.append(np.sum(L) * case.dx)            # (1/f'(0)) sum_j L_j dx, f'(0) = 1
+    # at fixed dx/h the lattice is self-similar: the defect does not depend on h
+    assert np.ptp(defects) <= 1e-12
+    # measured at dx/h = 0.5: 0.4996 (wendland-c2, MVT), 0.4796 (wendland-c2, MCGVT),
+    # 0.5 to 1e-14 (gaussian, MVT), 0.4939 (gaussian, MCGVT); -> 1/2 as dx/h -> 0
+    want = {("wendland-c2", "mvt"): 0.49959963941942, ("wendland-c2", "mcgvt"): 0.47958683761005,
+            ("gaussian", "mvt"): 0.5, ("gaussian", "mcgvt"): 0.49393432128221}[(kernel, operator)]
+    assert defects[0] == pytest.approx(want, abs=1e-12)
+    fine = operator_case("linear", kernel=kernel, h=0.05, dx_over_h=0.125)
+    L = ReferenceOperator("gp-u0m", operator, probes_only=True)(fine)[fine.probe]
+    assert abs(np.sum(L) * fine.dx - 0.5) < max(abs(defects[0] - 0.5) / 10, 1e-13)
+
+
+def test_ffp_equals_gp_u0m_on_the_lattice():
+    case = operator_case("sine", kernel="wendland-c2", h=0.05, Uw=0.7)
+    a = ReferenceOperator("ffp", "mvt", probes_only=True)(case)[case.probe]
+    b = ReferenceOperator("gp-u0m", "mvt", probes_only=True)(case)[case.probe]
+    assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))
