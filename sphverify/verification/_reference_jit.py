@@ -15,10 +15,11 @@ r^2/(r^2 + eta2)) and the velocity of a wall source from the one mirror rule
 - ``ffp``: the case's fixed wall particles, seen with Uw;
 - ``truncated``: no wall source at all.
 
-A pair counts when r^2 < ``r2_cut`` (the solver's ``r2_open``, or just beyond the support
-for the edge-pair variant), and its weight is taken at min(r^2, ``r2_max``). With a
-period P > 0 the x-separation is the minimum image. Fluid arrays come sorted by y
-(``order``, ``ys``) so that each target scans only the rows within reach.
+A pair counts when 0 < r^2 < ``r2_cut`` (the solver's ``r2_open``, or just beyond the
+support for the edge-pair variant), and its weight is taken at min(r^2, ``r2_max``). With
+a period P > 0 the x-separation is the minimum image. The sources come sorted by y so that
+each target scans only the rows within reach; there is one pair loop with one call of the
+pair weight (one compiled copy of every kernel).
 """
 import math
 
@@ -26,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from ..solver._viscous_jit import pair_weight
-from ..walls._jit import FFP, GP_ASM, GP_U0M, TAKEDA, mirror_rule
+from ..walls._jit import TAKEDA, mirror_rule
 
 #: The wall code of the signature without any wall source.
 TRUNCATED = -1
@@ -40,45 +41,29 @@ def _min_image(dxp, period):
 
 
 @njit(error_model="numpy")
-def laplacian_at(targets, fx, fy, fu, fvol, order, ys, wx, wy, wvol, period, wall_code, kcode, ocode, h, fscale,
-                 c, eta2, r2_cut, r2_max, radius, Uw, out):
-    """out[t] = (L u) at fluid particle targets[t] (see the module docstring). Returns nothing."""
+def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kcode, ocode, h, fscale, c, eta2,
+                 r2_cut, r2_max, radius, Uw, out):
+    """out[t] = (L u) at the target (tx, ty, tu)[t] from the sources s (see the module docstring).
+
+    Sources are sorted by y; ``skind`` 0 marks a fluid particle, 1 a wall source (mirror image
+    or fixed wall particle) at depth ``sd`` carrying ``su`` (the mirrored fluid velocity, or
+    the wall particle's). A fluid source at the target's own position is the target itself.
+    Returns nothing.
+    """
     window = radius * (1.0 + 1e-9)
-    mirror = wall_code == GP_ASM or wall_code == GP_U0M or wall_code == TAKEDA
-    for t in range(targets.size):
-        a = targets[t]
-        xa = fx[a]
-        ya = fy[a]
-        ua = fu[a]
+    for t in range(tx.size):
+        xa = tx[t]
+        ya = ty[t]
+        ua = tu[t]
+        m = (ua - Uw) / ya if wall_code == TAKEDA else 0.0
         acc = 0.0
-        lo = np.searchsorted(ys, ya - window)
-        hi = np.searchsorted(ys, ya + window, side="right")
-        for s in range(lo, hi):
-            b = order[s]
-            if b == a:
-                continue
-            dxp = _min_image(xa - fx[b], period)
-            dyp = ya - fy[b]
+        lo = np.searchsorted(sy, ya - window)
+        hi = np.searchsorted(sy, ya + window, side="right")
+        for b in range(lo, hi):
+            dxp = _min_image(xa - sx[b], period)
+            dyp = ya - sy[b]
             r2 = dxp * dxp + dyp * dyp
-            if r2 < r2_cut:
-                acc += fvol[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - fu[b])
-        if mirror:
-            m = (ua - Uw) / ya if wall_code == TAKEDA else 0.0
-            hi = np.searchsorted(ys, window - ya, side="right")
-            for s in range(hi):
-                b = order[s]
-                dxp = _min_image(xa - fx[b], period)
-                dyp = ya + fy[b]
-                r2 = dxp * dxp + dyp * dyp
-                if r2 < r2_cut:
-                    ub = mirror_rule(wall_code, fu[b], fy[b], Uw, m)
-                    acc += fvol[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
-        elif wall_code == FFP:
-            for b in range(wx.size):
-                dxp = _min_image(xa - wx[b], period)
-                dyp = ya - wy[b]
-                r2 = dxp * dxp + dyp * dyp
-                if r2 < r2_cut:
-                    ub = mirror_rule(wall_code, Uw, -wy[b], Uw, 0.0)
-                    acc += wvol[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
+            if r2 < r2_cut and r2 > 0.0:
+                ub = su[b] if skind[b] == 0 else mirror_rule(wall_code, su[b], sd[b], Uw, m)
+                acc += sv[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
         out[t] = c * acc

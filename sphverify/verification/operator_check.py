@@ -80,20 +80,33 @@ def _wall_code(wall: str) -> int:
     return TRUNCATED if wall == "truncated" else WALLS.resolve(wall, "wall", where=lambda w: w.discrete).code
 
 
-@dataclass(frozen=True, eq=False)
-class _Sorted:
-    """The fluid of a case sorted by y (what every reference evaluation of the case shares)."""
-
-    order: np.ndarray
-    ys: np.ndarray
-
-    @classmethod
-    def of(cls, case: OperatorCase) -> "_Sorted":
-        order = np.argsort(case.fluid.y, kind="stable").astype(np.int64)
-        return cls(order=order, ys=np.ascontiguousarray(case.fluid.y[order]))
+#: The source sets: mirror images of the fluid (gp-asm, gp-u0m, takeda), the fixed wall particles (ffp), none.
+_SOURCE_SET = {"gp-asm": "mirror", "gp-u0m": "mirror", "takeda": "mirror", "ffp": "wall", "truncated": "none"}
 
 
-def _reference(case: OperatorCase, srt: _Sorted, wall: str, operator: str, targets: np.ndarray, *,
+class _Sources:
+    """The sources of one case, sorted by y, per source set (built once per case, on first use)."""
+
+    def __init__(self, case: OperatorCase):
+        self.case = case
+        self._sets = {}
+
+    def get(self, kind: str):
+        if kind not in self._sets:
+            f, w = self.case.fluid, self.case.wall
+            nf = len(f)
+            parts = [(f.x, f.y, f.u, np.zeros(nf), f.volume, np.zeros(nf, dtype=np.int64))]
+            if kind == "mirror":      # the image (x_b, -y_b) of every fluid particle, at depth y_b
+                parts.append((f.x, -f.y, f.u, f.y, f.volume, np.ones(nf, dtype=np.int64)))
+            elif kind == "wall":
+                parts.append((w.x, w.y, w.u, -w.y, w.volume, np.ones(len(w), dtype=np.int64)))
+            cols = [np.concatenate(c) for c in zip(*parts)]
+            order = np.argsort(cols[1], kind="stable")
+            self._sets[kind] = tuple(np.ascontiguousarray(c[order]) for c in cols)
+        return self._sets[kind]
+
+
+def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targets: np.ndarray, *,
                eta2: float | None = None, edges: bool = False) -> np.ndarray:
     """sphverify's discrete (L u) at fluid particles `targets` of `case` (``_reference_jit.laplacian_at``)."""
     op = OPERATORS.resolve(operator, "operator")
@@ -102,9 +115,9 @@ def _reference(case: OperatorCase, srt: _Sorted, wall: str, operator: str, targe
     r2_open = radius * radius * (1.0 - EDGE_RTOL)
     r2_cut = radius * radius * (1.0 + EDGE_RTOL) if edges else r2_open
     out = np.empty(targets.size)
-    f, w = case.fluid, case.wall
-    laplacian_at(np.ascontiguousarray(targets, dtype=np.int64), f.x, f.y, f.u, f.volume, srt.order, srt.ys,
-                 w.x, w.y, w.volume, 0.0 if case.period is None else float(case.period), _wall_code(wall),
+    f = case.fluid
+    laplacian_at(f.x[targets], f.y[targets], f.u[targets], *src.get(_SOURCE_SET[wall]),
+                 0.0 if case.period is None else float(case.period), _wall_code(wall),
                  case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
                  r2_cut, r2_open, radius, case.Uw, out)
     return out
@@ -141,7 +154,7 @@ class ReferenceOperator:
         flag("probes_only", self.probes_only)
 
     def __call__(self, case: OperatorCase) -> np.ndarray:
-        srt = _Sorted.of(case)
+        srt = _Sources(case)
         if not self.probes_only:
             return _reference(case, srt, self.wall, self.operator, np.arange(len(case.fluid)), edges=self.edges)
         out = np.zeros(len(case.fluid))
@@ -294,7 +307,6 @@ class _Run:
     dx: float
     refs: dict          # (wall, operator) -> probe values
     edge_refs: dict     # the same with the edge pairs counted (only for kernels that jump)
-    continuous: np.ndarray | None
 
 
 @dataclass(frozen=True, eq=False)
@@ -337,6 +349,7 @@ class OperatorReport:
     notes: tuple
     _runs: dict = dc_field(repr=False)
     _field_objects: dict = dc_field(repr=False)
+    _continuous: dict = dc_field(default_factory=dict, repr=False)   # filled on first use (compiles the integrals)
 
     # ------------------------------------------------------------------ lookup
     def _field(self, field) -> str:
@@ -419,7 +432,8 @@ class OperatorReport:
         """(1/f'(0)) Σ_probe L_j dx for a linear field (f'' = 0), None for other fields.
 
         The fraction of the wall shear stress the wall model fails to transmit (1/2 for GP-U0M
-        as dx/h -> 0, 0 for GP-ASM). L is divided by the factor c of the fluid identification.
+        as dx/h -> 0, 0 for GP-ASM). L is divided by the factor c of the fluid identification;
+        a defect below :data:`ROUNDOFF` counts as 0.
 
         Parameters
         ----------
@@ -431,7 +445,8 @@ class OperatorReport:
         if not _is_linear(f):
             return None
         r = self._run(key, h)
-        return float(np.sum(r.L) * r.dx / self._factor() / float(f.d1(0.0)))
+        d = float(np.sum(r.L) * r.dx / self._factor() / float(f.d1(0.0)))
+        return 0.0 if abs(d) <= ROUNDOFF else d
 
     def deviation(self, wall, operator, field=None) -> float:
         """Scaled deviation max |L/c - L_model| / scale from one built-in model (over one field, or all)."""
@@ -442,12 +457,28 @@ class OperatorReport:
         return max(float(np.max(np.abs(r.L / c - r.refs[(wall, operator)])) / r.scale)
                    for (k, i), r in self._runs.items() if k in keys)
 
-    def continuous_gap(self, field, h):
-        """max |L/c - L_cont| / scale against sphverify's continuous Laplacian of the nearest model (None if none)."""
-        r = self._run(field, h)
-        if r.continuous is None:
+    def continuous(self, field, h):
+        """sphverify's continuous Laplacian of the nearest model at the probe heights, or None.
+
+        None for ``truncated`` (no continuous counterpart) and for eta2 > 0. Computed on first
+        use (the first call in a process compiles the integrals: some seconds).
+        """
+        key = (self._field(field), self._h_index(h))
+        b = self.behaves_like
+        if b.wall == "truncated" or self.eta2 != 0.0:
             return None
-        return float(np.max(np.abs(r.L / self._factor() - r.continuous)) / r.scale)
+        if key not in self._continuous:      # u = Uw + f: the Laplacians see f alone, with a wall at rest
+            self._continuous[key] = laplacian(self._field_objects[key[0]], b.wall, b.operator, self.kernel,
+                                              self.h[key[1]], self._runs[key].y, 0.0)
+        return self._continuous[key].copy()
+
+    def continuous_gap(self, field, h):
+        """max |L/c - L_cont| / scale against :meth:`continuous` (None where that is None)."""
+        cont = self.continuous(field, h)
+        if cont is None:
+            return None
+        r = self._run(field, h)
+        return float(np.max(np.abs(r.L / self._factor() - cont)) / r.scale)
 
     def _factor(self) -> float:
         f = self.fluid
@@ -602,7 +633,7 @@ def _call(operator, case: OperatorCase, where: str) -> np.ndarray:
     bad = ~np.isfinite(out)
     if bad.any():
         a = int(np.argmax(bad))
-        raise OperatorError(f"`operator` returned {out[a]!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
+        raise OperatorError(f"`operator` returned {float(out[a])!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
                             f"y = {case.fluid.y[a]:.6g}) on {where}; {int(bad.sum())} non-finite values in all")
     return out
 
@@ -646,7 +677,8 @@ def _identify(bulk_cases, U, S, eta2_declared) -> FluidOperator:
     op = min(best, key=lambda o: best[o][0])
     res, e, c = best[op]
     tol = MATCH_TOL if e == eta2_declared else 1e-8
-    return FluidOperator(op, e, eta2_declared, c, res, {o: best[o][0] for o in best}, res <= tol, rows)
+    return FluidOperator(op, float(e), eta2_declared, float(c), float(res), {o: float(best[o][0]) for o in best},
+                         bool(res <= tol), rows)
 
 
 def _classes(runs, labels, keys) -> tuple:
@@ -702,7 +734,7 @@ def _behaves_like(runs, fields, c) -> BehavesLike:
     dev = edge_dev if edge_pairs == "counted" else devs[nearest]
     return BehavesLike(wall=nearest[0], operator=nearest[1], deviation=dev,
                        deviations={_model_label(*m): devs[m] for m in MODELS}, equivalent=equivalent,
-                       classes=classes, equivalent_on=on, matched=dev <= MATCH_TOL, edge_pairs=edge_pairs,
+                       classes=classes, equivalent_on=on, matched=bool(dev <= MATCH_TOL), edge_pairs=edge_pairs,
                        edge_deviation=edge_dev)
 
 
@@ -825,7 +857,7 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
             case = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
             user = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
             L_all = _call(operator, user, f"field {name!r}, h = {hi:g}")
-            srt = _Sorted.of(case)
+            srt = _Sources(case)
             probe = case.probe
             y = case.fluid.y[probe].copy()
             exact = f.d2(y)
@@ -833,7 +865,7 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
             refs = {m: _reference(case, srt, *m, probe) for m in MODELS}
             edge_refs = {m: _reference(case, srt, *m, probe, edges=True) for m in MODELS} if jumps else {}
             runs[(name, i)] = _Run(y=y, L=L_all[probe], exact=exact, scale=S, dx=r * hi, refs=refs,
-                                   edge_refs=edge_refs, continuous=None)
+                                   edge_refs=edge_refs)
             bulk = probe[y >= BULK_FROM * q * hi]
             if np.any(f.d2(case.fluid.y[bulk]) != 0.0):
                 bulk_cases.append((case, srt, bulk))
@@ -843,11 +875,6 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     fluid = _identify(bulk_cases, U, np.concatenate(bulk_S) if bulk_S else np.empty(0), eta2)
     c = fluid.factor if (fluid.matched and fluid.factor) else 1.0
     bl = _behaves_like(runs, names, c)
-    # the continuous Laplacian of the nearest model (no continuous form for `truncated` or eta2 > 0)
-    if bl.wall != "truncated" and eta2 == 0.0:
-        for (name, i), run in list(runs.items()):
-            cont = laplacian(objs[name], bl.wall, bl.operator, kern, float(hs[i]), run.y, 0.0)
-            runs[(name, i)] = replace(run, continuous=cont)
     notes += _notes(fluid, bl, names, objs, eta2)
     return OperatorReport(name=_name(operator), kernel=kern.id, dx_over_h=r, h=tuple(float(x) for x in hs),
                           fields=names, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin, fluid=fluid,

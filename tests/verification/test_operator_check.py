@@ -228,3 +228,29 @@ def test_report_gates_check_their_arguments():
     with pytest.raises(InputError, match="`behaviour`"):
         rep.assert_verdict("linear", "explodes")
     assert set(REFERENCE_WALLS) >= {"truncated"} and MATCH_TOL == 1e-10
+
+
+def test_continuous_comparison_of_the_nearest_model():
+    rep = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2")
+    gaps = [rep.continuous_gap("sine", h) for h in LADDER]
+    assert all(g is not None and g < 1e-2 for g in gaps)
+    y, L, _ = rep.profile("sine", 0.05)
+    assert rep.continuous("sine", 0.05).shape == y.shape
+    none = verify_operator(ReferenceOperator("truncated", "mvt", probes_only=True), kernel="wendland-c2",
+                           h=(0.1, 0.05))
+    assert none.continuous_gap("sine", 0.1) is None
+
+
+def test_edge_pairs_of_a_kernel_that_jumps_are_detected():
+    """gaussian3 at dx/h = 0.5: offsets with i^2 + j^2 = 36 sit at r = 3h exactly."""
+    plain = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="gaussian3",
+                            h=(0.1, 0.05))
+    assert plain.behaves_like.matched and plain.behaves_like.edge_pairs == "not counted"
+    edges = verify_operator(ReferenceOperator("gp-asm", "mvt", edges=True, probes_only=True), kernel="gaussian3",
+                            h=(0.1, 0.05))
+    b = edges.behaves_like
+    assert b.edge_pairs == "counted" and b.label == "gp-asm × mvt" and b.matched
+    assert b.deviations["gp-asm × mvt"] > 1e-6          # without the edge pairs it would look wrong
+    assert any("EDGE PAIRS" in n for n in edges.notes)
+    wc2 = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2", h=(0.1, 0.05))
+    assert wc2.behaves_like.edge_pairs is None            # continuous at its support: nothing to detect
