@@ -24,7 +24,7 @@ from dataclasses import dataclass, field as dc_field, replace
 
 import numpy as np
 
-from .._validate import finite, flag, positive
+from .._validate import choice as _choice, finite, flag, positive
 from ..errors import InputError
 from ..fields import FIELDS, Field
 from ..kernels import KERNELS
@@ -160,12 +160,6 @@ class ReferenceOperator:
         out = np.zeros(len(case.fluid))
         out[case.probe] = _reference(case, srt, self.wall, self.operator, case.probe, edges=self.edges)
         return out
-
-
-def _choice(name, value, allowed):
-    from .._validate import choice
-
-    return choice(name, value, allowed)
 
 
 # ----------------------------------------------------------------------------- results
@@ -381,6 +375,22 @@ class OperatorReport:
         """
         r = self._run(field, h)
         return r.y.copy(), r.L.copy(), r.exact.copy()
+
+    def model_profile(self, wall, operator, field, h) -> np.ndarray:
+        """sphverify's discrete (L u) of one built-in model at the probe rows of (field, h).
+
+        Parameters
+        ----------
+        wall : str
+            One of :data:`REFERENCE_WALLS`.
+        operator : str
+            ``"mvt"`` or ``"mcgvt"``.
+        field : str or Field
+        h : float
+        """
+        _choice("wall", wall, REFERENCE_WALLS)
+        _choice("operator", operator, REFERENCE_OPERATORS)
+        return self._run(field, h).refs[(wall, operator)].copy()
 
     def scale(self, field, h) -> float:
         """The scale |f'(0)|/h + max|f''| that the deviations and the round-off floor are relative to."""

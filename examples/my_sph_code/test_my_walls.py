@@ -1,0 +1,67 @@
+"""Gate my SPH code's viscous term and walls with sphverify (run: python -m pytest examples/my_sph_code -s).
+
+Each test hands my operator to sphverify; the report is printed (see it with -s).
+"""
+import numpy as np
+import pytest
+
+import my_sph
+from sphverify.verification.operator_check import verify_operator
+
+KW = dict(kernel="wendland-c2", dx_over_h=0.5, h=(0.1, 0.05, 0.025))
+
+
+def asm(case):
+    return my_sph.laplacian(case, "asm")
+
+
+def morris(case):
+    return my_sph.laplacian(case, "morris")
+
+
+def morris_uncapped(case):
+    return my_sph.laplacian(case, "morris", beta_max=np.inf)
+
+
+def adami(case):
+    return my_sph.laplacian(case, "adami")
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_asm_ghosts_behave_like_gp_asm(periodic):
+    report = verify_operator(asm, periodic=periodic, **KW)
+    print(report)
+    report.assert_behaves_like("gp-asm", operator="mvt")
+    report.assert_verdict("linear", "converges", order=float("inf"))      # exact on the linear field
+    assert report.shear_defect("linear", 0.05) == 0.0
+
+
+def test_morris_1997_against_takeda():
+    report = verify_operator(morris, **KW)
+    print(report)
+    # without the cap Morris's wall particles are Takeda's images (they sit at the mirror positions)
+    verify_operator(morris_uncapped, **KW).assert_behaves_like("takeda", operator="mvt")
+    # the cap beta <= 1.5 changes every row whose support holds a wall particle deeper than d_a / 2
+    dev = report.behaves_like.deviations["takeda × mvt"]
+    print(f"morris (capped): nearest {report.behaves_like.label}, deviation {report.behaves_like.deviation:.3g}; "
+          f"deviation from takeda × mvt {dev:.3g}")
+    assert not report.behaves_like.matched and dev > 0.1
+    for field in ("linear", "quadratic", "sine"):
+        y, L, _ = report.profile(field, 0.05)
+        gap = np.abs(L - report.model_profile("takeda", "mvt", field, 0.05)) / report.scale(field, 0.05)
+        changed = y[gap > 1e-10] / 0.05
+        print(f"cap changes {field} at y/h = {np.round(changed, 3).tolist()} (max scaled change {gap.max():.3g})")
+        assert changed.size > 0 and changed.max() < 2.0                 # only within one support of the wall
+    assert report.verdict("linear").behaviour == "diverges"           # the cap breaks Takeda's linear exactness
+
+
+def test_adami_2012_gets_its_verdicts_and_shear_defect():
+    report = verify_operator(adami, **KW)
+    print(report)
+    print(f"adami: nearest {report.behaves_like.label}, deviation {report.behaves_like.deviation:.3g}")
+    assert report.fluid.matched and report.fluid.operator == "mvt" and not report.fluid.has_factor
+    for field in ("linear", "quadratic", "sine"):
+        assert report.verdict(field).behaviour in ("converges", "stagnates", "diverges")
+    d = [report.shear_defect("linear", h) for h in KW["h"]]
+    print(f"adami shear defect: {d}")
+    assert np.ptp(d) < 1e-12 and abs(d[0]) < 0.5                        # self-similar, better than gp-u0m's 1/2
