@@ -38,7 +38,8 @@ from ..fields import FIELDS, Field
 from ..kernels import KERNELS, Kernel
 from ..solver.lattice import UNBOUNDED_CUTOFF
 
-__all__ = ["Particles", "OperatorCase", "operator_case", "interaction_radius", "PROBE_REACH"]
+__all__ = ["Particles", "OperatorCase", "operator_case", "strip_options", "StripOptions", "interaction_radius",
+           "PROBE_REACH"]
 
 #: The probe column reaches at least this many interaction radii above the wall.
 PROBE_REACH = 3.0
@@ -229,8 +230,39 @@ def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0
         A bad argument, named in backticks.
     """
     field = FIELDS.resolve(field, "field")
-    kernel = KERNELS.resolve(kernel, "kernel")
     h = positive("h", h)
+    o = strip_options(kernel=kernel, dx_over_h=dx_over_h, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic,
+                      margin=margin, perturbation=perturbation)
+    return _build_case(o.strip, field, o.kernel, h, o.dx_over_h * h, o.radius_over_h * h, o.Uw, o.eta2, o.rho0,
+                       o.margin)
+
+
+@dataclass(frozen=True)
+class StripOptions:
+    """The checked options of a ladder of cases, and the strip (lattice) they share."""
+
+    kernel: Kernel
+    dx_over_h: float
+    Uw: float
+    eta2: float
+    rho0: float
+    periodic: bool
+    margin: float
+    radius_over_h: float
+    strip: _Strip
+
+
+def strip_options(*, kernel, dx_over_h, Uw, eta2, rho0, periodic, margin, perturbation) -> StripOptions:
+    """Check the options of :func:`operator_case` other than field and h (the one home of these checks).
+
+    Parameters are those of :func:`operator_case`.
+
+    Raises
+    ------
+    InputError
+        A bad argument, named in backticks.
+    """
+    kernel = KERNELS.resolve(kernel, "kernel")
     r = positive("dx_over_h", dx_over_h)
     if r > 1.0:
         raise InputError(f"`dx_over_h` must be in (0, 1], got {dx_over_h!r}")
@@ -246,8 +278,8 @@ def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0
     if finite("perturbation", perturbation) != 0.0:
         raise InputError(f"`perturbation` > 0 (disordered strips) is not implemented yet, got {perturbation!r}")
     q = interaction_radius(kernel)
-    strip = _strip(q / r, margin, periodic)
-    return _build_case(strip, field, kernel, h, r * h, q * h, Uw, eta2, rho0, margin)
+    return StripOptions(kernel=kernel, dx_over_h=r, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin,
+                        radius_over_h=q, strip=_strip(q / r, margin, periodic))
 
 
 def _build_case(strip: _Strip, field, kernel, h, dx, radius, Uw, eta2, rho0, margin) -> OperatorCase:

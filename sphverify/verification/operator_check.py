@@ -20,22 +20,20 @@ from __future__ import annotations
 
 import math
 import traceback
-from dataclasses import dataclass, field as dc_field, replace
+from dataclasses import dataclass, field as dc_field
 
 import numpy as np
 
 from .._validate import choice as _choice, finite, flag, positive
 from ..errors import InputError
 from ..fields import FIELDS, Field
-from ..kernels import KERNELS
 from ..operators import OPERATORS, laplacian
 from ..solver._viscous_jit import EDGE_RTOL
 from ..walls import WALLS
 from ._inputs import ladder
 from ._reference_jit import TRUNCATED, laplacian_at
-from .convergence import ConvergenceFit
 from .norms import ErrorNorms, norm_orders
-from .operator_case import OperatorCase, _build_case, _strip, interaction_radius
+from .operator_case import OperatorCase, _build_case, interaction_radius, strip_options
 from .verdicts import Verdict, classify
 
 __all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "ReferenceOperator",
@@ -837,25 +835,12 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     """
     if not callable(operator):
         raise TypeError(f"`operator` must be callable as operator(case) -> ndarray, got {type(operator).__name__}")
-    kern = KERNELS.resolve(kernel, "kernel")
-    r = positive("dx_over_h", dx_over_h)
-    if r > 1.0:
-        raise InputError(f"`dx_over_h` must be in (0, 1], got {dx_over_h!r}")
     hs = ladder("h", h)
     names, objs = _fields(fields)
-    Uw = finite("Uw", Uw)
-    eta2 = finite("eta2", eta2)
-    if eta2 < 0.0:
-        raise InputError(f"`eta2` must be >= 0 (in units of h^2), got {eta2!r}")
-    rho0 = positive("rho0", rho0)
-    periodic = flag("periodic", periodic)
-    margin = finite("margin", margin)
-    if margin < 1.0:
-        raise InputError(f"`margin` must be >= 1 (interaction radii beyond the probes), got {margin!r}")
-    if finite("perturbation", perturbation) != 0.0:
-        raise InputError(f"`perturbation` > 0 (disordered strips) is not implemented yet, got {perturbation!r}")
-    q = interaction_radius(kern)
-    strip = _strip(q / r, margin, periodic)
+    o = strip_options(kernel=kernel, dx_over_h=dx_over_h, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic,
+                      margin=margin, perturbation=perturbation)
+    kern, r, q, strip = o.kernel, o.dx_over_h, o.radius_over_h, o.strip
+    Uw, eta2, rho0, periodic, margin = o.Uw, o.eta2, o.rho0, o.periodic, o.margin
     jumps = _kernel_jumps(kern)
     runs, bulk_cases, bulk_U, bulk_S = {}, [], [], []
     notes = []
