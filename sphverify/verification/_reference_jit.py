@@ -11,7 +11,7 @@ r^2/(r^2 + eta2)) and the velocity of a wall source from the one mirror rule
 
 - ``gp-asm`` / ``gp-u0m`` / ``takeda``: a source at the mirror image (x_b, -y_b) of every
   fluid particle b, at depth d = y_b, volume V_b, seen with 2Uw - u_b / Uw /
-  Uw - (y_b / y_a)(u_a - Uw);
+  Uw - (y_b / y_a)(u_a - Uw) (about a wall plane y_w: image at 2 y_w - y_b, depth y_b - y_w);
 - ``ffp``: the case's fixed wall particles, seen with Uw;
 - ``truncated``: no wall source at all.
 
@@ -42,20 +42,21 @@ def _min_image(dxp, period):
 
 @njit(error_model="numpy")
 def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kcode, ocode, h, fscale, c, eta2,
-                 r2_cut, r2_max, radius, Uw, out):
+                 r2_cut, r2_max, radius, Uw, wall_y, out):
     """out[t] = (L u) at the target (tx, ty, tu)[t] from the sources s (see the module docstring).
 
     Sources are sorted by y; ``skind`` 0 marks a fluid particle, 1 a wall source (mirror image
     or fixed wall particle) at depth ``sd`` carrying ``su`` (the mirrored fluid velocity, or
     the wall particle's). A fluid source at the target's own position is the target itself.
-    Returns nothing.
+    ``wall_y`` is the wall plane (0 for the protocol; shifted when an effective wall position
+    is fitted): the Takeda slope is (u_a - Uw) / (y_a - wall_y). Returns nothing.
     """
     window = radius * (1.0 + 1e-9)
     for t in range(tx.size):
         xa = tx[t]
         ya = ty[t]
         ua = tu[t]
-        m = (ua - Uw) / ya if wall_code == TAKEDA else 0.0
+        m = (ua - Uw) / (ya - wall_y) if wall_code == TAKEDA else 0.0
         acc = 0.0
         lo = np.searchsorted(sy, ya - window)
         hi = np.searchsorted(sy, ya + window, side="right")

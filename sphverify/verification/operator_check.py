@@ -36,7 +36,8 @@ from .norms import ErrorNorms, norm_orders
 from .operator_case import OperatorCase, _build_case, interaction_radius, strip_options
 from .verdicts import Verdict, classify
 
-__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "ReferenceOperator",
+__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm",
+           "ReferenceOperator",
            "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS", "REFERENCE_OPERATORS",
            "MATCH_TOL", "ROUNDOFF"]
 
@@ -89,23 +90,25 @@ class _Sources:
         self.case = case
         self._sets = {}
 
-    def get(self, kind: str):
-        if kind not in self._sets:
+    def get(self, kind: str, wall_y: float = 0.0):
+        """(x, y, u, depth, volume, kind) of the sources of one set, sorted by y; mirrors about `wall_y`."""
+        key = (kind, wall_y if kind == "mirror" else 0.0)
+        if key not in self._sets or key[1] != 0.0:      # shifted planes (a fit) are not kept
             f, w = self.case.fluid, self.case.wall
             nf = len(f)
             parts = [(f.x, f.y, f.u, np.zeros(nf), f.volume, np.zeros(nf, dtype=np.int64))]
-            if kind == "mirror":      # the image (x_b, -y_b) of every fluid particle, at depth y_b
-                parts.append((f.x, -f.y, f.u, f.y, f.volume, np.ones(nf, dtype=np.int64)))
+            if kind == "mirror":      # the image (x_b, 2 y_w - y_b) of every fluid particle, at depth y_b - y_w
+                parts.append((f.x, 2.0 * wall_y - f.y, f.u, f.y - wall_y, f.volume, np.ones(nf, dtype=np.int64)))
             elif kind == "wall":
                 parts.append((w.x, w.y, w.u, -w.y, w.volume, np.ones(len(w), dtype=np.int64)))
             cols = [np.concatenate(c) for c in zip(*parts)]
             order = np.argsort(cols[1], kind="stable")
-            self._sets[kind] = tuple(np.ascontiguousarray(c[order]) for c in cols)
-        return self._sets[kind]
+            self._sets[key] = tuple(np.ascontiguousarray(c[order]) for c in cols)
+        return self._sets[key]
 
 
 def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targets: np.ndarray, *,
-               eta2: float | None = None, edges: bool = False) -> np.ndarray:
+               eta2: float | None = None, edges: bool = False, wall_y: float = 0.0) -> np.ndarray:
     """sphverify's discrete (L u) at fluid particles `targets` of `case` (``_reference_jit.laplacian_at``)."""
     op = OPERATORS.resolve(operator, "operator")
     h, radius = case.h, case.radius
@@ -114,10 +117,10 @@ def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targ
     r2_cut = radius * radius * (1.0 + EDGE_RTOL) if edges else r2_open
     out = np.empty(targets.size)
     f = case.fluid
-    laplacian_at(f.x[targets], f.y[targets], f.u[targets], *src.get(_SOURCE_SET[wall]),
+    laplacian_at(f.x[targets], f.y[targets], f.u[targets], *src.get(_SOURCE_SET[wall], wall_y),
                  0.0 if case.period is None else float(case.period), _wall_code(wall),
                  case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
-                 r2_cut, r2_open, radius, case.Uw, out)
+                 r2_cut, r2_open, radius, case.Uw, wall_y, out)
     return out
 
 
@@ -269,6 +272,59 @@ class BehavesLike:
         return f"matches no built-in model: nearest {self.label}{also}, deviation {self.deviation:.3g}"
 
 
+@dataclass(frozen=True)
+class EffectiveWall:
+    """A mirror model about a shifted wall plane that fits an operator no built-in model matches.
+
+    Attributes
+    ----------
+    wall, operator : str
+        The model (``gp-asm``, ``gp-u0m`` or ``takeda``; the operator of the fluid identification).
+    position : float
+        The fitted wall plane y_w in units of h (the protocol's wall is at 0): images at
+        2 y_w - y_b, Takeda distances measured from y_w.
+    deviation : float
+        The scaled deviation of the operator from that model (as in :class:`BehavesLike`).
+    """
+
+    wall: str
+    operator: str
+    position: float
+    deviation: float
+
+    def describe(self) -> str:
+        return (f"like {_model_label(self.wall, self.operator)} with the wall plane at y = {self.position:.6g} h "
+                f"instead of 0 (deviation {self.deviation:.2g}): ghosts or wall particles at the wrong depth?")
+
+
+@dataclass(frozen=True)
+class WallTerm:
+    """A built-in model whose wall term, scaled by a factor s, fits an operator no built-in model matches.
+
+    L_user / c = L_truncated + s (L_model - L_truncated): s = -1 is a sign error in the wall
+    term, s = 2 a wall term counted twice.
+
+    Attributes
+    ----------
+    wall, operator : str
+        The model.
+    factor : float
+        s (least squares over fields, h and probe rows).
+    deviation : float
+        The scaled deviation of the operator from the scaled model.
+    """
+
+    wall: str
+    operator: str
+    factor: float
+    deviation: float
+
+    def describe(self) -> str:
+        what = "a sign error in the wall term" if abs(self.factor + 1.0) < 1e-6 else "a wrong factor on the wall term"
+        return (f"like {_model_label(self.wall, self.operator)} with its wall term multiplied by {self.factor:.6g} "
+                f"({what}; deviation {self.deviation:.2g})")
+
+
 #: What each built-in model does to a flow: sphverify's measured results (README), labelled as such.
 FLOW_MEANING = {
     "gp-asm": "exact on linear fields: plane Couette is accepted exactly (kernels with a continuous derivative "
@@ -322,6 +378,12 @@ class OperatorReport:
         The wall-free identification.
     behaves_like : BehavesLike
         The nearest built-in model.
+    effective_wall : EffectiveWall or None
+        When no built-in model matches: the mirror model about a shifted wall plane that fits
+        best, if it fits at least ten times better than the nearest built-in model.
+    wall_term : WallTerm or None
+        When no built-in model matches: the model whose wall term, times a fitted factor
+        (-1: a sign error), fits best, if at least ten times better than the nearest.
     notes : tuple of str
         Everything else the report says (slip tests, self-similarity, edge pairs, factors).
     """
@@ -338,6 +400,8 @@ class OperatorReport:
     margin: float
     fluid: FluidOperator
     behaves_like: BehavesLike
+    effective_wall: EffectiveWall | None
+    wall_term: WallTerm | None
     notes: tuple
     _runs: dict = dc_field(repr=False)
     _field_objects: dict = dc_field(repr=False)
@@ -746,6 +810,51 @@ def _behaves_like(runs, fields, c) -> BehavesLike:
                        edge_deviation=edge_dev)
 
 
+def _fit_wall_plane(runs, cases, c, operators, q, r) -> EffectiveWall | None:
+    """The mirror model and wall plane y_w (grid of dx/4 over [-radius, dx/2), then refined) that fit best."""
+    from scipy.optimize import minimize_scalar
+
+    def dev(wall, op, yw):
+        return max(float(np.max(np.abs(runs[k].L / c - _reference(*cases[k], wall, op, cases[k][0].probe,
+                                                                    wall_y=yw * cases[k][0].h))))
+                   / runs[k].scale for k in runs)
+
+    best = None
+    grid = np.arange(-q, 0.5 * r, 0.25 * r)
+    for wall in ("gp-asm", "gp-u0m", "takeda"):
+        for op in operators:
+            devs = [dev(wall, op, y) for y in grid]
+            y0 = float(grid[int(np.argmin(devs))])
+            fit = minimize_scalar(lambda y: dev(wall, op, y), bounds=(y0 - 0.25 * r, min(y0 + 0.25 * r, 0.45 * r)),
+                                  method="bounded", options={"xatol": 1e-9})
+            for y, d in ((y0, min(devs)), (float(fit.x), float(fit.fun))):
+                if best is None or d < best.deviation:
+                    best = EffectiveWall(wall=wall, operator=op, position=float(y), deviation=float(d))
+    return best
+
+
+def _fit_wall_term(runs, c) -> WallTerm | None:
+    """The model whose wall term, times a least-squares factor s, fits best (None if none does)."""
+    best = None
+    for m in MODELS:
+        if m[0] == "truncated":
+            continue
+        t = ("truncated", m[1])
+        num = den = 0.0
+        for r in runs.values():
+            dw = (r.refs[m] - r.refs[t]) / r.scale
+            num += float(np.sum(dw * (r.L / c - r.refs[t]) / r.scale))
+            den += float(np.sum(dw * dw))
+        if den == 0.0:
+            continue
+        s = num / den
+        d = max(float(np.max(np.abs(r.L / c - r.refs[t] - s * (r.refs[m] - r.refs[t])))) / r.scale
+                for r in runs.values())
+        if best is None or d < best.deviation:
+            best = WallTerm(wall=m[0], operator=m[1], factor=float(s), deviation=float(d))
+    return best
+
+
 def _fields(fields):
     if isinstance(fields, (str, Field)):
         fields = (fields,)
@@ -842,7 +951,7 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     kern, r, q, strip = o.kernel, o.dx_over_h, o.radius_over_h, o.strip
     Uw, eta2, rho0, periodic, margin = o.Uw, o.eta2, o.rho0, o.periodic, o.margin
     jumps = _kernel_jumps(kern)
-    runs, bulk_cases, bulk_U, bulk_S = {}, [], [], []
+    runs, cases, bulk_cases, bulk_U, bulk_S = {}, {}, [], [], []
     notes = []
     for name in names:
         f = objs[name]
@@ -861,6 +970,7 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
             edge_refs = {m: _reference(case, srt, *m, probe, edges=True) for m in MODELS} if jumps else {}
             runs[(name, i)] = _Run(y=y, L=L_all[probe], exact=exact, scale=S, dx=r * hi, refs=refs,
                                    edge_refs=edge_refs)
+            cases[(name, i)] = (case, srt)
             bulk = probe[y >= BULK_FROM * q * hi]
             if np.any(f.d2(case.fluid.y[bulk]) != 0.0):
                 bulk_cases.append((case, srt, bulk))
@@ -870,10 +980,22 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     fluid = _identify(bulk_cases, U, np.concatenate(bulk_S) if bulk_S else np.empty(0), eta2)
     c = fluid.factor if (fluid.matched and fluid.factor) else 1.0
     bl = _behaves_like(runs, names, c)
+    eff = term = None
+    if not bl.matched:
+        term = _fit_wall_term(runs, c)
+        if term is not None and not term.deviation < 0.1 * bl.deviation:
+            term = None
+        eff = _fit_wall_plane(runs, cases, c, (fluid.operator,) if fluid.matched else REFERENCE_OPERATORS, q, r)
+        if eff is not None and not eff.deviation < 0.1 * bl.deviation:
+            eff = None
     notes += _notes(fluid, bl, names, objs, eta2)
+    if eff is not None:
+        notes.insert(0, f"EFFECTIVE WALL: {eff.describe()}")
+    if term is not None:
+        notes.insert(0, f"WALL TERM: {term.describe()}")
     return OperatorReport(name=_name(operator), kernel=kern.id, dx_over_h=r, h=tuple(float(x) for x in hs),
                           fields=names, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin, fluid=fluid,
-                          behaves_like=bl, notes=tuple(notes), _runs=runs, _field_objects=objs)
+                          behaves_like=bl, effective_wall=eff, wall_term=term, notes=tuple(notes), _runs=runs, _field_objects=objs)
 
 
 def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
@@ -884,7 +1006,7 @@ def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
     if fluid.operator is not None and not fluid.matched:
         out.append(f"FLUID OPERATOR: {fluid.describe()}; the wall comparisons below are not meaningful until the "
                    f"bulk operator matches")
-    if bl.wall == "truncated":
+    if bl.wall == "truncated" and bl.matched:
         out.append("NO WALL TERM: the operator behaves like a sum over the fluid alone (no wall sources)")
     if bl.edge_pairs == "counted":
         out.append("EDGE PAIRS: the operator counts the pairs at exactly r = radius, sphverify does not (a pair counts "

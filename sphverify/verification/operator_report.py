@@ -167,5 +167,11 @@ def as_dict(rep) -> dict:
                          "classes": [list(c) for c in b.classes],
                          "equivalent_on": {k: list(v) for k, v in b.equivalent_on.items()},
                          "edge_pairs": b.edge_pairs, "edge_deviation": b.edge_deviation},
+        "effective_wall": None if rep.effective_wall is None else {
+            "wall": rep.effective_wall.wall, "operator": rep.effective_wall.operator,
+            "position_over_h": rep.effective_wall.position, "deviation": rep.effective_wall.deviation},
+        "wall_term": None if rep.wall_term is None else {
+            "wall": rep.wall_term.wall, "operator": rep.wall_term.operator, "factor": rep.wall_term.factor,
+            "deviation": rep.wall_term.deviation},
         "fields": fields, "flow_meaning": rep.flow_meaning(), "notes": list(rep.notes),
     }

@@ -143,16 +143,23 @@ def test_broken_operators_are_told_apart_at_a_glance():
     missing = verify_operator(_sum_of((1.0, "truncated", "mvt")), **kw)
     assert missing.behaves_like.wall == "truncated" and any("NO WALL TERM" in n for n in missing.notes)
     assert str(missing).startswith("[OK]") is False
+    assert missing.effective_wall is None and missing.wall_term is None     # it matched: nothing to fit
 
     sign = verify_operator(_sum_of((2.0, "truncated", "mvt"), (-1.0, "gp-asm", "mvt")), **kw)   # wall term negated
     assert not sign.behaves_like.matched and sign.behaves_like.deviation > 0.1
     assert str(sign).startswith("[!!]") and "matches no built-in model" in str(sign)
     assert sign.verdict("linear").behaviour == "diverges"
+    t = sign.wall_term
+    assert (t.wall, t.operator) == ("gp-asm", "mvt") and t.factor == pytest.approx(-1.0, abs=1e-10)
+    assert t.deviation <= MATCH_TOL and "a sign error in the wall term" in str(sign)
 
     deep = verify_operator(_wrong_depth, **kw)
     assert not deep.behaves_like.matched and str(deep).startswith("[!!]")
     assert deep.fluid.matched and deep.fluid.operator == "mvt"            # the bulk is right: the wall is not
     assert deep.verdict("linear").behaviour == "diverges"
+    e = deep.effective_wall                                                 # ghosts one dx deep: plane at -dx/2
+    assert (e.wall, e.operator) == ("gp-asm", "mvt") and e.position == pytest.approx(-0.25, abs=1e-8)
+    assert e.deviation <= 1e-8 and "EFFECTIVE WALL" in str(deep)
     good = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), **kw)
     assert str(good).startswith("[OK]")
 
