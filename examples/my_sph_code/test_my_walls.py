@@ -46,12 +46,10 @@ def test_morris_1997_against_takeda():
     print(f"morris (capped): nearest {report.behaves_like.label}, deviation {report.behaves_like.deviation:.3g}; "
           f"deviation from takeda × mvt {dev:.3g}")
     assert not report.behaves_like.matched and dev > 0.1
+    where = report.compare("takeda", "mvt")
+    print(where)
     for field in ("linear", "quadratic", "sine"):
-        y, L, _ = report.profile(field, 0.05)
-        gap = np.abs(L - report.model_profile("takeda", "mvt", field, 0.05)) / report.scale(field, 0.05)
-        changed = y[gap > 1e-10] / 0.05
-        print(f"cap changes {field} at y/h = {np.round(changed, 3).tolist()} (max scaled change {gap.max():.3g})")
-        assert changed.size > 0 and changed.max() < 2.0                 # only within one support of the wall
+        assert where.rows[field] == pytest.approx((0.25, 0.75))     # the first two rows: d_B/d_a > 1/2 only there
     assert report.verdict("linear").behaviour == "diverges"           # the cap breaks Takeda's linear exactness
 
 

@@ -36,7 +36,7 @@ from .norms import ErrorNorms, norm_orders
 from .operator_case import OperatorCase, _build_case, interaction_radius, strip_options
 from .verdicts import Verdict, classify
 
-__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm",
+__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm", "Comparison",
            "ReferenceOperator",
            "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS", "REFERENCE_OPERATORS",
            "MATCH_TOL", "ROUNDOFF"]
@@ -325,6 +325,24 @@ class WallTerm:
                 f"({what}; deviation {self.deviation:.2g})")
 
 
+@dataclass(frozen=True)
+class Comparison:
+    """Where an operator differs from one built-in model (:meth:`OperatorReport.compare`)."""
+
+    name: str
+    model: str
+    tol: float
+    rows: dict
+    deviation: dict
+
+    def __str__(self) -> str:
+        lines = [f"{self.name} against {self.model} (rows with scaled deviation > {self.tol:g}):"]
+        for f, ys in self.rows.items():
+            where = ", ".join(f"{y:.4g}" for y in ys) if ys else "none"
+            lines.append(f"  {f:<12} max deviation {self.deviation[f]:.3g}; differs at y/h = {where}")
+        return "\n".join(lines)
+
+
 #: What each built-in model does to a flow: sphverify's measured results (README), labelled as such.
 FLOW_MEANING = {
     "gp-asm": "exact on linear fields: plane Couette is accepted exactly (kernels with a continuous derivative "
@@ -453,6 +471,38 @@ class OperatorReport:
         _choice("wall", wall, REFERENCE_WALLS)
         _choice("operator", operator, REFERENCE_OPERATORS)
         return self._run(field, h).refs[(wall, operator)].copy()
+
+    def compare(self, wall, operator, *, tol=MATCH_TOL) -> "Comparison":
+        """Where the operator differs from one built-in model: per field, the rows (y/h) and the size.
+
+        Parameters
+        ----------
+        wall : str
+            One of :data:`REFERENCE_WALLS`.
+        operator : str
+            ``"mvt"`` or ``"mcgvt"``.
+        tol : float
+            Scaled deviation above which a row counts as different, >= 0.
+
+        Returns
+        -------
+        Comparison
+            Printable; ``rows[field]`` the y/h of the differing rows (at every h: the lattice is
+            self-similar, so the rows are read at the finest h), ``deviation[field]`` the largest.
+        """
+        _choice("wall", wall, REFERENCE_WALLS)
+        _choice("operator", operator, REFERENCE_OPERATORS)
+        tol = finite("tol", tol)
+        c = self._factor()
+        rows, devs = {}, {}
+        for key in self.fields:
+            i = int(np.argmin(self.h))
+            r = self._runs[(key, i)]
+            gap = np.abs(r.L / c - r.refs[(wall, operator)]) / r.scale
+            rows[key] = tuple(float(v) for v in r.y[gap > tol] / self.h[i])
+            devs[key] = max(float(np.max(np.abs(self._runs[(key, j)].L / c - self._runs[(key, j)].refs[(wall, operator)]))
+                                  / self._runs[(key, j)].scale) for j in range(len(self.h)))
+        return Comparison(name=self.name, model=_model_label(wall, operator), tol=tol, rows=rows, deviation=devs)
 
     def scale(self, field, h) -> float:
         """The scale |f'(0)|/h + max|f''| that the deviations and the round-off floor are relative to."""

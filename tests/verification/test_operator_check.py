@@ -261,3 +261,12 @@ def test_edge_pairs_of_a_kernel_that_jumps_are_detected():
     assert any("EDGE PAIRS" in n for n in edges.notes)
     wc2 = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2", h=(0.1, 0.05))
     assert wc2.behaves_like.edge_pairs is None            # continuous at its support: nothing to detect
+
+
+def test_compare_lists_the_rows_where_two_models_differ():
+    rep = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2", h=(0.1, 0.05))
+    cmp = rep.compare("takeda", "mvt")
+    assert cmp.rows["linear"] == () and cmp.deviation["linear"] <= MATCH_TOL      # takeda ≡ gp-asm on linear
+    assert len(cmp.rows["quadratic"]) > 0 and max(cmp.rows["quadratic"]) < 2.0      # within one support (2h)
+    assert "differs at y/h" in str(cmp)
+    assert rep.compare("gp-asm", "mvt").rows == {"linear": (), "quadratic": (), "sine": ()}
