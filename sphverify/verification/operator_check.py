@@ -609,7 +609,11 @@ class OperatorReport:
     def flow_meaning(self) -> str:
         """What the behaviour means for a flow, from the nearest built-in model's measured results."""
         b = self.behaves_like
-        s = f"like {b.label} (sphverify's measured results for it): {FLOW_MEANING[b.wall]}"
+        if b.matched:
+            s = f"like {b.label} (sphverify's measured results for it): {FLOW_MEANING[b.wall]}"
+        else:
+            s = (f"not established: no built-in model matches; the nearest, {b.label} at deviation "
+                 f"{b.deviation:.2g}, would mean (sphverify's measured results for it): {FLOW_MEANING[b.wall]}")
         if b.operator == "mcgvt":
             s += f"; {_MCGVT_NOTE}"
         return s

@@ -62,7 +62,7 @@ def _field_rows(rep):
 
 
 _FIELD_COLS = ("field", "h", "L(dx/2)", "f''(dx/2)", "first-row err", "L∞ / L2 / L1", "shear defect",
-               "vs continuous", "verdict (first row)")
+               "vs continuous (nearest)", "verdict (first row)")
 
 
 def _rates(rep):
