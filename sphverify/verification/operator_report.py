@@ -18,7 +18,8 @@ def _g(x, fmt=".3g") -> str:
 def headline(rep) -> str:
     """One line a reader can tell a correct operator from a broken one by."""
     b, f = rep.behaves_like, rep.fluid
-    ok = b.matched and f.matched and not f.has_factor and b.wall != "truncated"
+    fluid_ok = f.operator is None or (f.matched and not f.has_factor)      # None: no field to identify it by
+    ok = b.matched and fluid_ok and b.wall != "truncated"
     mark = "OK" if ok else "!!"
     return f"[{mark}] {rep.name}: {b.describe()}; fluid operator {f.describe()}"
 

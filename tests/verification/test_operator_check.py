@@ -270,3 +270,24 @@ def test_compare_lists_the_rows_where_two_models_differ():
     assert len(cmp.rows["quadratic"]) > 0 and max(cmp.rows["quadratic"]) < 2.0      # within one support (2h)
     assert "differs at y/h" in str(cmp)
     assert rep.compare("gp-asm", "mvt").rows == {"linear": (), "quadratic": (), "sine": ()}
+
+
+def test_slip_fields_and_fields_without_curvature():
+    from sphverify.fields import Linear
+
+    rep = verify_operator(ReferenceOperator("takeda", "mvt", probes_only=True), kernel="wendland-c2",
+                          fields=(Linear(offset=0.1), "sine"), h=(0.1, 0.05))
+    assert rep.behaves_like.matched and rep.behaves_like.wall == "takeda"
+    assert any("slip test" in n for n in rep.notes)
+    only = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2",
+                           fields=("linear",), h=(0.1, 0.05))
+    assert only.fluid.operator is None and "not identifiable" in only.fluid.describe()
+    assert str(only).startswith("[OK]")          # nothing to identify is not a failure
+
+
+@pytest.mark.parametrize("dx_over_h, margin", [(0.3, 2.0), (0.25, 3.0)])
+def test_other_lattices(dx_over_h, margin):
+    for wall, op in (("gp-asm", "mvt"), ("ffp", "mcgvt")):
+        rep = verify_operator(ReferenceOperator(wall, op, probes_only=True), kernel="wendland-c2",
+                              dx_over_h=dx_over_h, margin=margin, h=(0.1, 0.05))
+        assert rep.behaves_like.matched and _label(wall, op) in rep.behaves_like.equivalent
