@@ -6,7 +6,9 @@ particle (see test_my_walls.py).
 
 Viscous term (Morris, Fox & Zhu 1997, eq. 8, constant viscosity and density), per unit ν:
 
-    (∇²u)_a = Σ_b (m_b/ρ_b) · 2 (u_a − u_b) · (1/r_ab) ∂W/∂r(r_ab) · r_ab² / (r_ab² + η²),   η² = eta2 h².
+    (∇²u)_a = Σ_b (m_b/ρ_b) · 2 (u_a − u_b) · (1/r_ab) ∂W/∂r(r_ab) · r_ab² / (r_ab² + η²),
+
+with η² = eta2 h².
 
 Kernel: Wendland C2 in 2-D, W = 7/(4π h²) (1 − q/2)⁴ (2q + 1), q = r/h < 2.
 

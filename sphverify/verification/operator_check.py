@@ -36,10 +36,9 @@ from .norms import ErrorNorms, norm_orders
 from .operator_case import OperatorCase, _build_case, interaction_radius, strip_options
 from .verdicts import Verdict, classify
 
-__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm", "Comparison",
-           "ReferenceOperator",
-           "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS", "REFERENCE_OPERATORS",
-           "MATCH_TOL", "ROUNDOFF"]
+__all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm",
+           "Comparison", "ReferenceOperator", "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS",
+           "REFERENCE_OPERATORS", "MODELS", "MATCH_TOL", "ROUNDOFF"]
 
 #: The wall signatures a user's operator is compared with ("truncated": no wall source at all).
 REFERENCE_WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda", "truncated")
@@ -72,6 +71,11 @@ def _model_label(wall: str, operator: str) -> str:
 
 
 MODELS = tuple((w, o) for o in REFERENCE_OPERATORS for w in REFERENCE_WALLS)
+
+
+def _check_model(wall, operator) -> tuple:
+    """(wall, operator) if both name a built-in model; InputError naming `wall` / `operator` otherwise."""
+    return _choice("wall", wall, REFERENCE_WALLS), _choice("operator", operator, REFERENCE_OPERATORS)
 
 
 # ----------------------------------------------------------------------------- references
@@ -149,8 +153,7 @@ class ReferenceOperator:
     probes_only: bool = False
 
     def __post_init__(self):
-        _choice("wall", self.wall, REFERENCE_WALLS)
-        _choice("operator", self.operator, REFERENCE_OPERATORS)
+        _check_model(self.wall, self.operator)
         flag("edges", self.edges)
         flag("probes_only", self.probes_only)
 
@@ -468,8 +471,7 @@ class OperatorReport:
         field : str or Field
         h : float
         """
-        _choice("wall", wall, REFERENCE_WALLS)
-        _choice("operator", operator, REFERENCE_OPERATORS)
+        _check_model(wall, operator)
         return self._run(field, h).refs[(wall, operator)].copy()
 
     def compare(self, wall, operator, *, tol=MATCH_TOL) -> "Comparison":
@@ -490,8 +492,7 @@ class OperatorReport:
             Printable; ``rows[field]`` the y/h of the differing rows (at every h: the lattice is
             self-similar, so the rows are read at the finest h), ``deviation[field]`` the largest.
         """
-        _choice("wall", wall, REFERENCE_WALLS)
-        _choice("operator", operator, REFERENCE_OPERATORS)
+        _check_model(wall, operator)
         tol = finite("tol", tol)
         c = self._factor()
         rows, devs = {}, {}
@@ -500,8 +501,8 @@ class OperatorReport:
             r = self._runs[(key, i)]
             gap = np.abs(r.L / c - r.refs[(wall, operator)]) / r.scale
             rows[key] = tuple(float(v) for v in r.y[gap > tol] / self.h[i])
-            devs[key] = max(float(np.max(np.abs(self._runs[(key, j)].L / c - self._runs[(key, j)].refs[(wall, operator)]))
-                                  / self._runs[(key, j)].scale) for j in range(len(self.h)))
+            devs[key] = max(float(np.max(np.abs(rj.L / c - rj.refs[(wall, operator)]))) / rj.scale
+                            for rj in (self._runs[(key, j)] for j in range(len(self.h))))
         return Comparison(name=self.name, model=_model_label(wall, operator), tol=tol, rows=rows, deviation=devs)
 
     def scale(self, field, h) -> float:
@@ -572,8 +573,7 @@ class OperatorReport:
 
     def deviation(self, wall, operator, field=None) -> float:
         """Scaled deviation max |L/c - L_model| / scale from one built-in model (over one field, or all)."""
-        _choice("wall", wall, REFERENCE_WALLS)
-        _choice("operator", operator, REFERENCE_OPERATORS)
+        _check_model(wall, operator)
         keys = self.fields if field is None else (self._field(field),)
         c = self._factor()
         return max(float(np.max(np.abs(r.L / c - r.refs[(wall, operator)])) / r.scale)
@@ -1049,7 +1049,8 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
         notes.insert(0, f"WALL TERM: {term.describe()}")
     return OperatorReport(name=_name(operator), kernel=kern.id, dx_over_h=r, h=tuple(float(x) for x in hs),
                           fields=names, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin, fluid=fluid,
-                          behaves_like=bl, effective_wall=eff, wall_term=term, notes=tuple(notes), _runs=runs, _field_objects=objs)
+                          behaves_like=bl, effective_wall=eff, wall_term=term, notes=tuple(notes), _runs=runs,
+                          _field_objects=objs)
 
 
 def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
