@@ -50,6 +50,10 @@ MATCH_TOL = 1e-10
 ROUNDOFF = 1e-12
 #: Rows at least this many interaction radii above the wall are wall-free (fluid operator fit).
 BULK_FROM = 2.0
+#: Largest magnitude of an operator's value that is checked (beyond it the squares overflow).
+MAX_VALUE = 1e150
+#: A fitted bulk factor below this in magnitude means the operator returns (nearly) 0 in the bulk.
+ZERO_FACTOR = 1e-8
 #: Range of eta2 (units of h^2) searched when the declared eta2 does not fit.
 ETA2_RANGE = (0.0, 0.25)
 
@@ -207,6 +211,9 @@ class FluidOperator:
     def describe(self) -> str:
         if self.operator is None:
             return "not identifiable: no field with f'' != 0 in the wall-free rows"
+        if abs(self.factor) < ZERO_FACTOR:
+            return (f"returns (nearly) 0 in the wall-free rows (fitted factor {self.factor:.3g}): no viscous term, "
+                    f"or a factor ν far below 1e-8?")
         if not self.matched:
             return (f"neither MVT nor MCGVT: nearest {self.operator.upper()} (eta2 = {self.eta2:.4g}, "
                     f"c = {self.factor:.6g}) with residual {self.residual:.3g}")
@@ -761,6 +768,12 @@ def _call(operator, case: OperatorCase, where: str) -> np.ndarray:
         a = int(np.argmax(bad))
         raise OperatorError(f"`operator` returned {float(out[a])!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
                             f"y = {case.fluid.y[a]:.6g}) on {where}; {int(bad.sum())} non-finite values in all")
+    big = float(np.max(np.abs(out))) if out.size else 0.0
+    if big > MAX_VALUE:
+        a = int(np.argmax(np.abs(out)))
+        raise OperatorError(f"`operator` returned {float(out[a])!r} at fluid particle {a} on {where}: more than "
+                            f"{MAX_VALUE:g} in magnitude, beyond any Laplacian of these fields (and the "
+                            f"comparisons would overflow)")
     return out
 
 
@@ -803,6 +816,9 @@ def _identify(bulk_cases, U, S, eta2_declared) -> FluidOperator:
     op = min(best, key=lambda o: best[o][0])
     res, e, c = best[op]
     tol = MATCH_TOL if e == eta2_declared else 1e-8
+    if abs(c) < ZERO_FACTOR:          # (nearly) 0 in the bulk: no factor of a Laplacian
+        res = float(np.max(np.abs(U) / S)) if res <= tol else res
+        tol = -1.0
     return FluidOperator(op, float(e), eta2_declared, float(c), float(res), {o: float(best[o][0]) for o in best},
                          bool(res <= tol), rows)
 

@@ -194,6 +194,7 @@ def _bad(value):
     (lambda c: np.full(len(c.fluid), np.nan), "nan at fluid particle 0"),
     (lambda c: np.where(c.fluid.y > 0.3, np.inf, 0.0), "inf at fluid particle"),
     (lambda c: np.zeros(len(c.fluid), complex), "dtype complex"),
+    (lambda c: np.full(len(c.fluid), -1e300), "more than 1e[+]150 in magnitude"),
 ])
 def test_bad_operator_output_is_named(make, match):
     with pytest.raises(OperatorError, match=match):
@@ -291,3 +292,10 @@ def test_other_lattices(dx_over_h, margin):
         rep = verify_operator(ReferenceOperator(wall, op, probes_only=True), kernel="wendland-c2",
                               dx_over_h=dx_over_h, margin=margin, h=(0.1, 0.05))
         assert rep.behaves_like.matched and _label(wall, op) in rep.behaves_like.equivalent
+
+
+def test_an_operator_that_returns_zeros_is_not_called_a_factor():
+    rep = verify_operator(lambda case: np.zeros(len(case.fluid)), kernel="wendland-c2", h=(0.1, 0.05))
+    assert not rep.fluid.matched and "returns (nearly) 0" in str(rep) and str(rep).startswith("[!!]")
+    water = verify_operator(_sum_of((1e-6, "gp-asm", "mvt")), kernel="wendland-c2", h=(0.1, 0.05))
+    assert water.fluid.matched and water.fluid.factor == pytest.approx(1e-6, rel=1e-9)
