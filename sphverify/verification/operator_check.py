@@ -29,7 +29,7 @@ from ..errors import InputError
 from ..fields import FIELDS, Field
 from ..operators import OPERATORS, laplacian
 from ..solver._viscous_jit import EDGE_RTOL
-from ..walls import WALLS
+from ..walls import WALLS, is_discrete
 from ._inputs import ladder
 from ._reference_jit import TRUNCATED, laplacian_at
 from .norms import ErrorNorms, norm_orders
@@ -84,7 +84,7 @@ def _check_model(wall, operator) -> tuple:
 
 # ----------------------------------------------------------------------------- references
 def _wall_code(wall: str) -> int:
-    return TRUNCATED if wall == "truncated" else WALLS.resolve(wall, "wall", where=lambda w: w.discrete).code
+    return TRUNCATED if wall == "truncated" else WALLS.resolve(wall, "wall", where=is_discrete).code
 
 
 #: The source sets: mirror images of the fluid (gp-asm, gp-u0m, takeda), the fixed wall particles (ffp), none.
