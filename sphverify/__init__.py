@@ -38,6 +38,11 @@ _EXPORTS = {
     "error_norms": "sphverify.verification.norms",
     "norm_orders": "sphverify.verification.norms",
     "ErrorNorms": "sphverify.verification.norms",
+    # your own SPH code through the operator protocol
+    "verify_operator": "sphverify.verification.operator_check",
+    "OperatorReport": "sphverify.verification.operator_check",
+    "OperatorCase": "sphverify.verification.operator_case",
+    "operator_case": "sphverify.verification.operator_case",
 }
 
 _SUBMODULES = ("fields", "kernels", "walls", "operators", "scenes", "solver", "verification",

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import my_sph
-from sphverify.verification.operator_check import verify_operator
+from sphverify import verify_operator
 
 KW = dict(kernel="wendland-c2", dx_over_h=0.5, h=(0.1, 0.05, 0.025))
 
