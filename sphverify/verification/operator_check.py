@@ -953,8 +953,9 @@ def _name(operator) -> str:
     return getattr(operator, "__qualname__", None) or getattr(type(operator), "__qualname__", repr(operator))
 
 
-def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("linear", "quadratic", "sine"),
-                    Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0, perturbation=0.0) -> OperatorReport:
+def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 0.025),
+                    fields=("linear", "quadratic", "sine"), Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0,
+                    perturbation=0.0, results=None) -> OperatorReport:
     r"""Run the manufactured-solution suite against a user's viscous operator and wall model.
 
     For every field f and h of the ladder the operator is called once on the
@@ -967,8 +968,10 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     operator : callable
         ``operator(case) -> ndarray`` of shape ``(len(case.fluid),)``: (L u)_a, the Laplacian
         of the x-velocity (not ν L u), at every fluid particle in the order of ``case.fluid``.
+        None when `results` are given instead.
     kernel : str or Kernel
         The kernel the operator uses (``KERNELS`` id or object); sets the strip and the references.
+        Required, unless `results` is a directory whose ``manifest.json`` gives it.
     dx_over_h : float
         Particle spacing over h, in (0, 1].
     h : sequence of float
@@ -989,6 +992,14 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
         two chained sums (a wall extrapolation, then the viscous sum).
     perturbation : float
         Disordered lattices; only 0 in this version.
+    results : str, PathLike or Mapping, optional
+        A code's stored results instead of `operator` (codes that are not Python; see
+        ``sphverify.verification.operator_files``): a directory with one file per case
+        (``<field>_h<h>.txt``/``.csv``, one value per line, or ``.npy``), as ``sphverify cases
+        export`` names them; if it holds a ``manifest.json`` its options are used and a given
+        option that is not its default and differs from them is refused. Or a mapping
+        ``{(field, h): array}``, one entry per case. The report is the one an operator returning
+        the same numbers gets.
 
     Returns
     -------
@@ -1012,6 +1023,19 @@ def verify_operator(operator, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fi
     2 radii above the wall, where no wall source reaches (for any wall model with one
     chained sum).
     """
+    if results is not None:
+        from .operator_files import results_operator
+
+        if operator is not None:
+            raise TypeError("pass either `operator` or `results`, not both")
+        operator, opts = results_operator(results, kernel=kernel, dx_over_h=dx_over_h, h=h, fields=fields, Uw=Uw,
+                                          eta2=eta2, rho0=rho0, periodic=periodic, margin=margin,
+                                          perturbation=perturbation)
+        kernel, dx_over_h, h, fields, Uw, eta2, rho0, periodic, margin, perturbation = (
+            opts["kernel"], opts["dx_over_h"], opts["h"], opts["fields"], opts["Uw"], opts["eta2"], opts["rho0"],
+            opts["periodic"], opts["margin"], opts["perturbation"])
+    elif kernel is None:
+        raise TypeError("verify_operator() needs `kernel` (a KERNELS id or Kernel)")
     if not callable(operator):
         raise TypeError(f"`operator` must be callable as operator(case) -> ndarray, got {type(operator).__name__}")
     hs = ladder("h", h)
