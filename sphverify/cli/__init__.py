@@ -10,12 +10,12 @@ import argparse
 import sys
 
 from ..errors import InputError
-from . import bench, laplacian, reproduce, simulate, stress
+from . import bench, cases, laplacian, reproduce, simulate, stress
 
 __all__ = ["main", "build_parser"]
 
 #: The sub-command modules, in the order ``sphverify --help`` lists them.
-COMMANDS = (laplacian, reproduce, simulate, bench, stress)
+COMMANDS = (laplacian, reproduce, simulate, bench, stress, cases)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -169,8 +169,9 @@ def _csv(columns: dict, fmt: str = "%.17g") -> bytes:
 
 
 def _scalars(case) -> dict:
-    return {k: float(v) for k, v in {"h": case.h, "dx": case.dx, "radius": case.radius, "Uw": case.Uw, "eta2": case.eta2, "rho0": case.rho0,
-            "wall_plane": case.wall_y, "period": 0.0 if case.period is None else case.period, "margin": case.margin}.items()}
+    s = {"h": case.h, "dx": case.dx, "radius": case.radius, "Uw": case.Uw, "eta2": case.eta2, "rho0": case.rho0,
+         "wall_plane": case.wall_y, "period": 0.0 if case.period is None else case.period, "margin": case.margin}
+    return {k: float(v) for k, v in s.items()}
 
 
 def _write_case(out: Path, name: str, case) -> dict:
