@@ -249,7 +249,8 @@ def export_cases(out, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("l
     if out.exists() and not out.is_dir():
         raise InputError(f"`out` {str(out)!r} is not a directory")
     if out.is_dir() and any(out.iterdir()) and not force:
-        raise InputError(f"`out` {str(out)!r} is not empty; choose an empty directory or pass `force`")
+        raise InputError(f"`out` {str(out)!r} is not empty; choose an empty directory or pass `force=True` "
+                         f"(`--force`)")
     check_writable(out, "")
     cases = [_write_case(out, case_name(name, case.h), case) for name, _, case in plan.cases()]
     manifest = {"format": FORMAT, "sphverify": __version__, "protocol": PROTOCOL, "options": plan.options,
@@ -559,6 +560,8 @@ def check_cases(cases, results=None) -> OperatorReport:
         See :func:`read_results`.
     """
     cases = Path(cases)
+    if not cases.is_dir():
+        raise InputError(f"`cases` {str(cases)!r} is not a directory")
     results = cases if results is None else Path(results)
     plan, table = _from_directory(results, cases, {})
     report = verify_operator(results=table, **{k: plan.options[k] for k in OPTIONS})
