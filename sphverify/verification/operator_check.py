@@ -753,25 +753,30 @@ def _call(operator, case: OperatorCase, where: str) -> np.ndarray:
     except Exception as exc:   # the user's callback: report it with its traceback, never swallow it
         raise OperatorError(f"`operator` raised {type(exc).__name__} on {where}:\n"
                             f"{''.join(traceback.format_exception(exc))}") from exc
+    return _checked(out, case, "`operator` returned", f" on {where}")
+
+
+def _checked(out, case: OperatorCase, subject: str, where: str) -> np.ndarray:
+    """`out` as float64 (L u) at every fluid particle of `case`; else OperatorError "<subject> ...<where>, ..."."""
     n = len(case.fluid)
     if not isinstance(out, np.ndarray):
-        raise OperatorError(f"`operator` returned {type(out).__name__} on {where}, expected a numpy array of "
+        raise OperatorError(f"{subject} {type(out).__name__}{where}, expected a numpy array of "
                             f"shape ({n},): (L u) at every fluid particle")
     if out.dtype.kind not in "fiu":
-        raise OperatorError(f"`operator` returned an array of dtype {out.dtype} on {where}, expected real numbers")
+        raise OperatorError(f"{subject} an array of dtype {out.dtype}{where}, expected real numbers")
     if out.shape != (n,):
-        raise OperatorError(f"`operator` returned shape {out.shape} on {where}, expected ({n},): one value per "
+        raise OperatorError(f"{subject} shape {out.shape}{where}, expected ({n},): one value per "
                             f"fluid particle, in the order of case.fluid")
     out = np.array(out, dtype=float)
     bad = ~np.isfinite(out)
     if bad.any():
         a = int(np.argmax(bad))
-        raise OperatorError(f"`operator` returned {float(out[a])!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
-                            f"y = {case.fluid.y[a]:.6g}) on {where}; {int(bad.sum())} non-finite values in all")
+        raise OperatorError(f"{subject} {float(out[a])!r} at fluid particle {a} (x = {case.fluid.x[a]:.6g}, "
+                            f"y = {case.fluid.y[a]:.6g}){where}; {int(bad.sum())} non-finite values in all")
     big = float(np.max(np.abs(out))) if out.size else 0.0
     if big > MAX_VALUE:
         a = int(np.argmax(np.abs(out)))
-        raise OperatorError(f"`operator` returned {float(out[a])!r} at fluid particle {a} on {where}: more than "
+        raise OperatorError(f"{subject} {float(out[a])!r} at fluid particle {a}{where}: more than "
                             f"{MAX_VALUE:g} in magnitude, beyond any Laplacian of these fields (and the "
                             f"comparisons would overflow)")
     return out

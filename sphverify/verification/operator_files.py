@@ -48,7 +48,7 @@ from ..fields import FIELDS
 from ..kernels import KERNELS
 from ._inputs import ladder
 from .operator_case import _build_case, strip_options
-from .operator_check import OperatorError, OperatorReport, _fields, verify_operator
+from .operator_check import OperatorError, OperatorReport, _checked, _fields, verify_operator
 
 __all__ = ["export_cases", "check_cases", "read_results", "load_manifest", "results_operator", "case_name", "CasesExport",
            "MANIFEST", "FORMAT", "PROTOCOL", "RESULT_EXTENSIONS", "OPTIONS"]
@@ -382,25 +382,13 @@ def _read_npy(path: Path, where: str) -> np.ndarray:
     return a
 
 
-def _values(a, n: int, source: str) -> np.ndarray:
-    """`a` as a finite float64 array of `n` values; InputError naming `source` (file or key and case)."""
-    if not isinstance(a, np.ndarray):
-        try:
-            a = np.asarray(a)
-        except (TypeError, ValueError):
-            raise OperatorError(f"{source}: not an array of numbers ({type(a).__name__})") from None
-    if a.dtype.kind not in "fiu":
-        raise OperatorError(f"{source}: dtype {a.dtype}, expected real numbers")
-    if a.shape != (n,):
-        got = f"{a.size} values" if a.ndim == 1 else f"shape {a.shape}"
-        raise OperatorError(f"{source}: {got}, expected {n} (one per fluid particle, in the order of fluid.csv)")
-    a = np.array(a, dtype=float)
-    bad = ~np.isfinite(a)
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise OperatorError(f"{source}: value {i} (fluid particle {i}) is {float(a[i])!r}; {int(bad.sum())} "
-                            f"non-finite values in all")
-    return a
+def _values(a, case, subject: str) -> np.ndarray:
+    """`a` (array_like) as the checked (L u) of `case` (``operator_check._checked``; messages start with `subject`)."""
+    try:
+        a = np.asarray(a)
+    except (TypeError, ValueError):
+        raise OperatorError(f"{subject} {type(a).__name__}, not an array of numbers") from None
+    return _checked(a, case, subject, "")
 
 
 def read_results(directory, *, cases=None, **options) -> dict:
@@ -458,7 +446,7 @@ def _from_directory(directory: Path, cases: Path | None, options: dict):
         where = f"case {cname} (field {name!r}, h = {case.h!r})"
         path = _result_file(directory, cname, where)
         a = _read_npy(path, where) if path.suffix == ".npy" else _read_text(path, where)
-        out[(name, float(plan.hs[i]))] = _values(a, len(case.fluid), f"result file {str(path)!r} ({where})")
+        out[(name, float(plan.hs[i]))] = _values(a, case, f"result file {str(path)!r} ({where}) holds")
     return plan, out
 
 
@@ -522,8 +510,8 @@ def results_operator(results, **options):
                 raise InputError(f"`results` has two entries for field {f!r}, h = {plan.hs[match[0]]!r}")
             seen.add(k)
             case = cases[k]
-            table[(f, float(plan.hs[match[0]]))] = _values(value, len(case.fluid),
-                                                           f"`results`[{key!r}] (field {f!r}, h = {case.h!r})")
+            table[(f, float(plan.hs[match[0]]))] = _values(value, case,
+                                                           f"`results`[{key!r}] (field {f!r}, h = {case.h!r}) holds")
         missing = [k for k in cases if k not in seen]
         if missing:
             f, i = missing[0]

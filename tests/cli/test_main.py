@@ -6,7 +6,7 @@ import pytest
 
 from sphverify.cli import COMMANDS, main
 
-SUBCOMMANDS = ("laplacian", "reproduce", "simulate", "bench", "stress")
+SUBCOMMANDS = ("laplacian", "reproduce", "simulate", "bench", "stress", "cases")
 
 
 def test_every_subcommand_has_a_module_with_add_parser():

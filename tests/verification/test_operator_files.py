@@ -149,7 +149,7 @@ def test_a_field_object_that_is_no_registered_id_is_refused(tmp_path):
 
 def test_a_non_empty_directory_is_refused_unless_force(tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
-    with pytest.raises(InputError, match="not empty.*`force`"):
+    with pytest.raises(InputError, match="not empty.*`force=True`"):
         export_cases(tmp_path, kernel="wendland-c2", h=(0.1, 0.05), fields=("linear",))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
     export_cases(tmp_path, kernel="wendland-c2", h=(0.1, 0.05), fields=("linear",), force=True)
@@ -224,11 +224,11 @@ def _copy(src, dst):
 @pytest.mark.parametrize("damage, message", [
     (lambda r: (r / "sine_h0.05.txt").unlink(), r"missing result of case sine_h0.05 \(field 'sine', h = 0.05\)"),
     (lambda r: (r / "sine_h0.05.txt").write_text("1.0\n2.0\n"),
-     r"sine_h0.05.txt' \(case sine_h0.05 \(field 'sine', h = 0.05\)\): 2 values, expected 418"),
+     r"sine_h0.05.txt' \(case sine_h0.05 \(field 'sine', h = 0.05\)\) holds shape \(2,\), expected \(418,\)"),
     (lambda r: (r / "linear_h0.1.txt").write_text("0.5\n1,2\n"), r"linear_h0.1.txt' .*line 2: '1,2' is not a number"),
     (lambda r: (r / "linear_h0.1.txt").write_text("0.5\nabc\n"), r"linear_h0.1.txt' .*line 2: 'abc' is not a number"),
     (lambda r: (r / "quadratic_h0.025.txt").write_text("nan\n" * 418),
-     r"quadratic_h0.025.txt' \(case quadratic_h0.025 .*value 0 \(fluid particle 0\) is nan; 418 non-finite"),
+     r"quadratic_h0.025.txt' \(case quadratic_h0.025 .* holds nan at fluid particle 0 \(x = .*\); 418 non-finite"),
     (lambda r: np.save(r / "linear_h0.1.npy", np.zeros(418)), r"case linear_h0.1 .* several result files"),
     (lambda r: (r / "linear_h0.1.txt").write_bytes(b"\xff\xfe"), r"linear_h0.1.txt' \(case linear_h0.1 .*cannot be read"),
 ])
@@ -305,13 +305,13 @@ def test_a_mapping_of_results_is_checked(my_sph):
         verify_operator(results={("linear", 0.1): good[("linear", 0.1)]}, **kw)
     with pytest.raises(InputError, match=r"key \('sine', 0.1\) is no case"):
         verify_operator(results={**good, ("sine", 0.1): good[("linear", 0.1)]}, **kw)
-    with pytest.raises(OperatorError, match=r"`results`\[\('linear', 0.05\)\] .*3 values, expected 418"):
+    with pytest.raises(OperatorError, match=r"`results`\[\(.linear., 0.05\)\] .* holds shape \(3,\)"):
         verify_operator(results={**good, ("linear", 0.05): [1.0, 2.0, 3.0]}, **kw)
     bad = good[("linear", 0.1)].copy()
     bad[7] = np.inf
-    with pytest.raises(OperatorError, match=r"value 7 \(fluid particle 7\) is inf"):
+    with pytest.raises(OperatorError, match=r"holds inf at fluid particle 7 \(x = "):
         verify_operator(results={**good, ("linear", 0.1): bad}, **kw)
-    with pytest.raises(OperatorError, match="not an array of numbers|dtype"):
+    with pytest.raises(OperatorError, match="holds an array of dtype <U1, expected real numbers"):
         verify_operator(results={**good, ("linear", 0.1): ["a"] * 418}, **kw)
     with pytest.raises(TypeError, match="`results` must be a directory or a mapping"):
         verify_operator(results=42, **kw)
