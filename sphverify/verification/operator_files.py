@@ -296,7 +296,10 @@ def _same_option(key, given, recorded) -> bool:
         given = (given,) if isinstance(given, str) else given
         return [g if isinstance(g, str) else getattr(g, "id", None) for g in given] == list(recorded)
     if key == "h":
-        g = np.atleast_1d(np.asarray(given, dtype=float))
+        try:
+            g = np.atleast_1d(np.asarray(given, dtype=float))
+        except (TypeError, ValueError):
+            return False
         r = np.asarray(recorded, dtype=float)
         return g.shape == r.shape and bool(np.all(np.abs(g - r) <= 1e-12 * np.abs(r)))
     return given == recorded

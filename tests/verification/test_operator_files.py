@@ -189,6 +189,7 @@ def test_results_in_the_export_directory_and_verify_operator_results(exported, a
     e = verify_operator(results=table, **KW)             # a mapping {(field, h): array}
     for r in (b, c, e):
         _same_report(a, r)
+    assert a.name == b.name == c.name == f"results in {here}" and e.name == "results"
     assert sorted(table) == sorted((f, h) for f in ("linear", "quadratic", "sine") for h in KW["h"])
 
 
@@ -264,6 +265,10 @@ def test_mismatched_options_are_refused(exported, asm_results, tmp_path):
         verify_operator(results=here, kernel="gaussian")
     with pytest.raises(InputError, match="`Uw` = 0.5 differs"):
         verify_operator(results=here, Uw=0.5)
+    with pytest.raises(InputError, match="`h` = 'abc' differs"):
+        verify_operator(results=here, h="abc")
+    with pytest.raises(InputError, match="`fields` = \\('sine',\\) differs"):
+        verify_operator(results=here, fields=("sine",))
     with pytest.raises(TypeError, match="either `operator` or `results`"):
         verify_operator(lambda case: None, results=here)
 
