@@ -112,10 +112,6 @@ class _Plan:
                 yield name, i, _build_case(o.strip, self.objs[name], o.kernel, float(hi), o.dx_over_h * hi,
                                            o.radius_over_h * hi, o.Uw, o.eta2, o.rho0, o.margin)
 
-    @property
-    def n_fluid(self) -> int:
-        return int(self.strip.strip.fi.size)
-
 
 def _plan(opts: dict, *, exportable: bool = False) -> _Plan:
     """Check the options of a verification (the same checks as verify_operator) and plan its cases."""
