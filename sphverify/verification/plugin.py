@@ -3,10 +3,15 @@
 - ``@pytest.mark.convergence(order=2, tol=0.1, norm="l2", behaviour="converges", limit=None,
   baseline=False)`` on a test that returns a :class:`~sphverify.verification.study.ConvergenceStudy`:
   the plugin takes the returned study, fits, classifies and fails the test with a table.
-- fixtures ``sph_level``, ``sph_ladder`` (the h-ladder of the level), ``sph_baseline``.
+- ``@pytest.mark.sph_operator(behaves_like="gp-asm", operator="mvt", kernel="wendland-c2", tol=1e-10,
+  verdicts={"linear": ("converges", inf)}, **verify_operator options)`` on a test that returns a
+  user's operator callable: the plugin runs ``verify_operator`` on it and fails the test with
+  the report's table unless it behaves like the expected model (``behaves_like=None``: record only).
+- fixtures ``sph_level``, ``sph_ladder`` (the h-ladder of the level), ``sph_baseline``,
+  ``sph_verify`` (``sph_verify(operator, **the marker's keys) -> OperatorReport``, recorded).
 - options (each also an ini key of the same name with ``_``): ``--sph-level``,
   ``--sph-ladder-quick``, ``--sph-ladder-full``, ``--sph-regen``, ``--sph-report``.
-- a terminal summary of every study; under pytest-xdist the workers send their records to
+- a terminal summary of every study and operator gate; under pytest-xdist the workers send their records to
   the controller through ``workeroutput``.
 
 The logic lives in the sibling modules; this file only wires it to pytest.
@@ -21,6 +26,10 @@ _STATE = pytest.StashKey["_State"]()
 _MARKER = ("convergence(order=2, tol=0.1, norm='l2', behaviour='converges', limit=None, "
            "baseline=False): the test returns a sphverify ConvergenceStudy; the sphverify plugin "
            "fits it and fails the test unless it shows the expected behaviour and order")
+_OP_MARKER = ("sph_operator(behaves_like=None, operator=None, kernel=..., tol=1e-10, verdicts=None, "
+              "**verify_operator options): the test returns a user's operator callable; the sphverify "
+              "plugin runs sphverify.verify_operator on it and fails the test unless it behaves like "
+              "the expected built-in wall (x operator) and every verdict holds")
 
 
 class _State:
@@ -52,7 +61,7 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
-    """Hook: register the ``convergence`` marker and resolve the settings of this run.
+    """Hook: register the ``convergence`` and ``sph_operator`` markers and resolve the settings of this run.
 
     Parameters
     ----------
@@ -67,6 +76,7 @@ def pytest_configure(config):
     from ..errors import InputError
     from ._settings import resolve
     config.addinivalue_line("markers", _MARKER)
+    config.addinivalue_line("markers", _OP_MARKER)
     try:
         settings = resolve(config.getoption, config.getini)
     except InputError as exc:
@@ -130,9 +140,34 @@ def _baseline_for(item):
     return Baseline(baseline_path(item.path, item.name), settings.level, settings.regen)
 
 
+@pytest.fixture
+def sph_verify(request):
+    """``sph_verify(operator, **kw) -> OperatorReport``: ``verify_operator`` with the test's gate.
+
+    `kw` are the keys of ``@pytest.mark.sph_operator`` (``kernel`` required; ``behaves_like``,
+    ``operator``, ``tol``, ``verdicts`` and the options of ``verify_operator``). The report is
+    recorded like a marked test's (summary, ``--sph-report``, JUnit XML); the test fails when
+    a given expectation does not hold. Usage::
+
+        def test_my_wall(sph_verify):
+            report = sph_verify(my_operator, kernel="wendland-c2", behaves_like="gp-asm")
+            assert report.shear_defect("linear", 0.05) < 1e-12
+
+    Parameters
+    ----------
+    request : pytest.FixtureRequest
+        Supplied by pytest.
+    """
+    def verify(operator, **kw):
+        __tracebackhide__ = True
+        return _gate_operator(request.node, operator, (), kw, where="sph_verify()")
+
+    return verify
+
+
 @pytest.hookimpl(wrapper=True)
 def pytest_pyfunc_call(pyfuncitem):
-    """Hook: run a ``convergence``-marked test, keep the study it returns and judge it.
+    """Hook: run a ``convergence``- or ``sph_operator``-marked test, keep what it returns and judge it.
 
     Parameters
     ----------
@@ -140,7 +175,8 @@ def pytest_pyfunc_call(pyfuncitem):
         The test being called.
     """
     marker = pyfuncitem.get_closest_marker("convergence")
-    if marker is None:
+    op_marker = pyfuncitem.get_closest_marker("sph_operator")
+    if marker is None and op_marker is None:
         return (yield)
     returned = []
     original = pyfuncitem.obj
@@ -155,7 +191,10 @@ def pytest_pyfunc_call(pyfuncitem):
     finally:
         pyfuncitem.obj = original
     __tracebackhide__ = True
-    _judge(pyfuncitem, marker, returned[0])
+    if marker is not None:
+        _judge(pyfuncitem, marker, returned[0])
+    if op_marker is not None:
+        _judge_operator(pyfuncitem, op_marker, returned[0])
     return result
 
 
@@ -177,10 +216,46 @@ def _judge(item, marker, study) -> None:
     state.log.add(record)
     for key in ("expected", "observed", "fitted", "passed", "order", "constant", "level"):
         item.user_properties.append((f"sphverify_{key}", getattr(record, key)))   # JUnit XML
-    if state.worker:
-        item.config.workeroutput["sphverify"] = state.log.dumps()   # sent to the controller
+    _send(item.config, state)
     if failure is not None:
         pytest.fail(failure, pytrace=False)
+
+
+def _send(config, state) -> None:
+    if state.worker:
+        config.workeroutput["sphverify"] = state.log.dumps()   # sent to the controller
+
+
+def _judge_operator(item, marker, operator) -> None:
+    __tracebackhide__ = True
+    if not callable(operator):
+        pytest.fail(f"sphverify: {item.nodeid} is marked @pytest.mark.sph_operator but returned "
+                    f"{type(operator).__name__}; return your operator, a callable operator(case) -> array",
+                    pytrace=False)
+    _gate_operator(item, operator, marker.args, marker.kwargs, where="@pytest.mark.sph_operator")
+
+
+def _gate_operator(item, operator, args, kwargs, *, where: str):
+    """Parse, verify, judge and record one operator (marker and fixture alike); the report."""
+    __tracebackhide__ = True
+    from ..errors import InputError
+    from ._operator_gate import OperatorGate, run_operator_gate   # loads numba: only when used
+    try:
+        gate = OperatorGate.from_arguments(args, kwargs, where=where)
+        report, record, failure = run_operator_gate(operator, gate, nodeid=item.nodeid)
+    except InputError as exc:
+        bad = f"sphverify: {item.nodeid}: bad {where}: {exc}"
+    else:
+        bad = None
+    if bad is not None:          # outside the except: no "during handling" chain in the failure
+        pytest.fail(bad, pytrace=False)
+    state = _state(item.config)
+    state.log.add_operator(record)
+    item.user_properties.extend(record.properties())   # JUnit XML
+    _send(item.config, state)
+    if failure is not None:
+        pytest.fail(failure, pytrace=False)
+    return report
 
 
 @pytest.hookimpl(optionalhook=True)
@@ -215,7 +290,7 @@ def pytest_sessionfinish(session):
 
 
 def pytest_terminal_summary(terminalreporter, config):
-    """Hook: list every study of the run in the terminal summary.
+    """Hook: list every study and operator gate of the run in the terminal summary.
 
     Parameters
     ----------
@@ -225,10 +300,15 @@ def pytest_terminal_summary(terminalreporter, config):
         pytest's configuration.
     """
     state = config.stash.get(_STATE, None)
-    if state is None or state.worker or not state.log.records:
+    if state is None or state.worker or not (state.log.records or state.log.operators):
         return
-    terminalreporter.write_sep("=", "sphverify convergence studies")
-    for line in state.log.summary_lines():
-        terminalreporter.write_line(line)
+    if state.log.records:
+        terminalreporter.write_sep("=", "sphverify convergence studies")
+        for line in state.log.summary_lines():
+            terminalreporter.write_line(line)
+    if state.log.operators:
+        terminalreporter.write_sep("=", "sphverify operator gates")
+        for line in state.log.operator_lines():
+            terminalreporter.write_line(line)
     if state.written:
         terminalreporter.write_line(f"sphverify report: {state.written[0]} and {state.written[1]}")
