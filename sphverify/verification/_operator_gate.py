@@ -197,18 +197,18 @@ def judge_report(report: OperatorReport, gate: OperatorGate, *, nodeid: str) -> 
         A bad ``tol`` or a verdict for a field the report did not run.
     """
     messages, reasons = [], []
-    checks = []
+    checks = []     # (reason, check, keep the message's table: the full report has the deviation table)
     if gate.behaves_like is not None:
-        checks.append((f"not {gate.model}",
+        checks.append((f"not {gate.model}", False,
                        lambda: report.assert_behaves_like(gate.behaves_like, operator=gate.operator, tol=gate.tol)))
     for f, (b, order, tol) in gate.verdicts.items():
-        checks.append((f"verdict {f}", lambda f=f, b=b, order=order, tol=tol:
+        checks.append((f"verdict {f}", True, lambda f=f, b=b, order=order, tol=tol:
                        report.assert_verdict(f, b, order, tol=tol)))
-    for reason, check in checks:
+    for reason, table, check in checks:
         try:
             check()
         except OperatorAssertionError as exc:
-            messages.append(str(exc))
+            messages.append(str(exc) if table else str(exc).splitlines()[0])
             reasons.append(reason)
     bl = report.behaves_like
     record = OperatorRecord(nodeid=nodeid, name=report.name, expected=gate.expected, nearest=bl.label,
@@ -216,8 +216,8 @@ def judge_report(report: OperatorReport, gate: OperatorGate, *, nodeid: str) -> 
                             reason=", ".join(reasons), report=report.to_dict(), markdown=report.to_markdown())
     if not reasons:
         return record, None
-    head = f"sphverify: {nodeid}: nearest model {bl.label}, deviation {bl.deviation:.3g} ({bl.describe()})"
-    return record, "\n".join([head, *messages, "", "full report:", str(report)])
+    head = f"sphverify: {nodeid}: nearest model {bl.label}, deviation {bl.deviation:.3g}"
+    return record, "\n".join([head, *messages, "", str(report)])
 
 
 def run_operator_gate(operator, gate: OperatorGate, *, nodeid: str) -> tuple[OperatorReport | None, OperatorRecord,

@@ -54,10 +54,13 @@ def test_gate_passes_and_fails_with_the_table_naming_the_nearest_model(gated):
     result.stdout.fnmatch_lines([
         "sphverify: test_ops.py::test_forgot_the_wall: nearest model truncated × mvt, deviation 0*",
         "sphverify: *does not behave like gp-asm × mvt: deviation from gp-asm × mvt is * > tol = 1e-10",
+        "",
+        "[[]!!] *: behaves like truncated × mvt, deviation 0; fluid operator MVT*",
         "*model*deviation*note",
         "*truncated × mvt*0.00e+00*nearest",
         "*gp-asm × mvt*",
-        "full report:",
+        "*field*h*first-row err*verdict (first row)",
+        "*note: NO WALL TERM*",
     ])
 
 
