@@ -213,11 +213,25 @@ def test_an_operator_that_raises_fails_with_its_traceback(pytester):
                                  "*::test_broken*gp-asm*-*-*FAIL (operator error)"])
 
 
-def test_two_workers_report_every_gate(gated, monkeypatch):
-    pytest.importorskip("xdist")
-    # the subprocess must import this checkout's sphverify (and its plugin), not an installed one
+@pytest.fixture
+def this_checkout(monkeypatch):
+    """A subprocess imports this checkout's sphverify (and its plugin), not an installed one."""
     root = Path(sphverify.__file__).resolve().parents[1]
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(root), os.environ.get("PYTHONPATH")])))
+
+
+def test_plugin_does_not_load_numba_until_a_marked_test_runs(pytester, this_checkout):
+    pytester.makepyfile("""
+        import sys
+
+        def test_plain():
+            assert "numba" not in sys.modules and "sphverify.verification.operator_check" not in sys.modules
+    """)
+    pytester.runpytest_subprocess("-p", "no:xdist").assert_outcomes(passed=1)
+
+
+def test_two_workers_report_every_gate(gated, this_checkout):
+    pytest.importorskip("xdist")
     result = gated.runpytest_subprocess("-n", "2", "--sph-report", "rep")
     result.assert_outcomes(passed=2, failed=1)
     result.stdout.fnmatch_lines(["*= sphverify operator gates =*", "3 operators, 2 passed, 1 failed"])
