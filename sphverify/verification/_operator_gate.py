@@ -8,13 +8,13 @@ failure text (None when it passed). Importing this module loads numba (through
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from .._validate import choice
 from ..errors import InputError
 from .operator_check import (MATCH_TOL, REFERENCE_OPERATORS, REFERENCE_WALLS, OperatorAssertionError,
                              OperatorError, OperatorReport, _name, verify_operator)
+from .operator_report import _num   # strict-JSON numbers (inf as "inf"), as the report's own
 from .verdicts import BEHAVIOURS
 
 __all__ = ["OperatorGate", "OperatorRecord", "GATE_KEYS", "VERIFY_KEYS", "MARKER", "run_operator_gate",
@@ -116,14 +116,6 @@ class OperatorGate:
         for f, (b, order, _tol) in self.verdicts.items():
             parts.append(f"{f}: {b}" + ("" if order is None else f" {order:g}"))
         return "; ".join(parts) or "(record only)"
-
-
-def _num(x):
-    """A float for JSON (inf as the string "inf", as the studies' records do), or None."""
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else ("inf" if x > 0 else "-inf" if x < 0 else "nan")
 
 
 @dataclass(frozen=True)

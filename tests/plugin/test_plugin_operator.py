@@ -92,6 +92,22 @@ def test_verdict_mismatch_fails_with_the_verdict_table(pytester):
     result.stdout.fnmatch_lines(["*field linear: it diverges, expected converges*", "*h*error*local order*"])
 
 
+def test_an_operator_returning_nu_times_L_fails_naming_the_factor(pytester):
+    pytester.makepyfile("""
+        import pytest
+        from sphverify.verification.operator_check import ReferenceOperator
+
+        ASM = ReferenceOperator("gp-asm", "mvt", probes_only=True)
+
+        @pytest.mark.sph_operator(behaves_like="gp-asm", kernel="wendland-c2", h=(0.1, 0.05, 0.025))
+        def test_nu_L():
+            return lambda case: 0.01 * ASM(case)
+    """)
+    result = pytester.runpytest()
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*does not behave like gp-asm: it returns c·L with c = 0.01 (if c is your ν, return L)*"])
+
+
 def test_report_is_written_beside_the_studies(gated):
     gated.makepyfile(test_conv="""
         import pytest
