@@ -239,8 +239,9 @@ def run_operator_gate(operator, gate: OperatorGate, *, nodeid: str) -> tuple[Ope
     try:
         report = verify_operator(operator, **gate.options)
     except OperatorError as exc:
-        record = OperatorRecord(nodeid=nodeid, name=_name(operator), expected=gate.expected, nearest=None, deviation=None,
-                                factor=None, passed=False, reason="operator error", report=None, markdown=None)
+        record = OperatorRecord(nodeid=nodeid, name=_name(operator), expected=gate.expected, nearest=None,
+                                deviation=None, factor=None, passed=False, reason="operator error", report=None,
+                                markdown=None)
         return None, record, f"sphverify: {nodeid}: the operator failed: {exc}"
     record, failure = judge_report(report, gate, nodeid=nodeid)
     return report, record, failure

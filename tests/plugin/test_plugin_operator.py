@@ -105,7 +105,8 @@ def test_an_operator_returning_nu_times_L_fails_naming_the_factor(pytester):
     """)
     result = pytester.runpytest()
     result.assert_outcomes(failed=1)
-    result.stdout.fnmatch_lines(["*does not behave like gp-asm: it returns c·L with c = 0.01 (if c is your ν, return L)*"])
+    result.stdout.fnmatch_lines(
+        ["*does not behave like gp-asm: it returns c·L with c = 0.01 (if c is your ν, return L)*"])
 
 
 def test_report_is_written_beside_the_studies(gated):
@@ -174,7 +175,8 @@ def test_fixture_returns_the_report_and_records_it(pytester):
 
 BAD = [
     ("behaves_lik='gp-asm', kernel='wendland-c2'",
-     "*bad @pytest.mark.sph_operator: unknown @pytest.mark.sph_operator argument(s) behaves_lik; valid: behaves_like, operator*"),
+     "*bad @pytest.mark.sph_operator: unknown @pytest.mark.sph_operator argument(s) behaves_lik; "
+     "valid: behaves_like, operator*"),
     ("behaves_like='gp-asm'", "*bad @pytest.mark.sph_operator: @pytest.mark.sph_operator needs `kernel`*"),
     ("behaves_like='gp-asn', kernel='wendland-c2'", "*unknown wall 'gp-asn' for `behaves_like`; valid: gp-asm*"),
     ("kernel='wendland-c2', verdicts={'linear': 'convergs'}",
