@@ -27,6 +27,12 @@ def adami(case):
     return my_sph.laplacian(case, "adami")
 
 
+@pytest.mark.sph_operator(behaves_like="gp-asm", operator="mvt", verdicts={"linear": ("converges", np.inf)}, **KW)
+def test_asm_ghosts_gate():
+    """The same gate as a marker: sphverify's pytest plugin verifies the operator the test returns."""
+    return asm
+
+
 @pytest.mark.parametrize("periodic", [False, True])
 def test_asm_ghosts_behave_like_gp_asm(periodic):
     report = verify_operator(asm, periodic=periodic, **KW)
