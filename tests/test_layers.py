@@ -20,7 +20,7 @@ import sphverify
 #: arrow line lists the same names in the same order (`` ──► `` between layers, ``, ``
 #: between the packages of one layer).
 LAYERS = (
-    ("errors", "_registry", "_validate", "_io"),
+    ("errors", "_registry", "_validate", "_io", "_jit"),
     ("kernels",),
     ("fields",),
     ("walls",),

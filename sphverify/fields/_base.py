@@ -4,8 +4,7 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from . import _jit
 
 __all__ = ["Field", "FieldParts"]

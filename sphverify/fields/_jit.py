@@ -1,7 +1,7 @@
 """Compiled evaluation of f(y) = sum_k c_k y^k + sum_j a_j sin(k_j y + phi_j)."""
 import math
 
-from numba import njit
+from .._jit import njit
 
 
 @njit(error_model="numpy")

@@ -28,9 +28,11 @@ References: W. J. Cody, W. Waite, Software Manual for the Elementary Functions
 (Birkhauser, 2016), sec. 11.3 (the rounding trick).
 """
 from llvmlite import ir
-from numba import njit, types
+from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
+
+from .._jit import njit
 
 __all__ = ["fast_exp", "FAST_EXP_MIN"]
 

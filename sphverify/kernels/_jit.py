@@ -5,8 +5,7 @@ the kernel whose private ``code`` is `kernel_code` (the names of the ``Kernel`` 
 compiled loops that take a kernel by code call these, the formulas stay in the kernel modules.
 """
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from .gaussian import Gaussian, Gaussian3
 from .splines import CubicSpline, QuinticSpline
 from .wendland import WendlandC2, WendlandC4

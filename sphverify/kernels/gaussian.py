@@ -1,8 +1,7 @@
 """Gaussian kernels: untruncated, and truncated at q = 3 (the paper's kernel)."""
 import math
 
-from numba import njit
-
+from .._jit import njit
 from ._base import Kernel
 from ._fastexp import fast_exp
 

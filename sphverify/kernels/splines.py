@@ -1,8 +1,7 @@
 """Schoenberg B-spline kernels M4 (cubic, support 2h) and M6 (quintic, support 3h)."""
 import math
 
-from numba import njit
-
+from .._jit import njit
 from ._base import Kernel
 
 __all__ = ["CubicSpline", "QuinticSpline"]

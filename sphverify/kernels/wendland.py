@@ -1,8 +1,7 @@
 """Wendland kernels psi_{3,1} (C2) and psi_{3,2} (C4), support 2h."""
 import math
 
-from numba import njit
-
+from .._jit import njit
 from ._base import Kernel
 
 __all__ = ["WendlandC2", "WendlandC4"]

@@ -17,8 +17,7 @@ pieces of width h, each done by Gauss-Legendre; it is truncated at |eta| = cut *
 """
 import math
 
-from numba import njit
-
+from .._jit import njit
 from ..fields import _jit as fj
 from ..walls import _jit as wj
 from . import _jit as oj

@@ -8,7 +8,7 @@ For a tangential field u = (f, 0) both operators read
 
 MVT: c = 2, g = 1; MCGVT (x-component of the radial form): c = 2(d + 2), g = e_x^2.
 """
-from numba import njit
+from .._jit import njit
 
 MVT, MCGVT = 0, 1
 

@@ -11,8 +11,7 @@ Radial pieces are also split at every kernel breakpoint circle.
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..fields import _jit as fj
 from ..kernels._jit import shape_derivative_over_q
 from ..walls import _jit as wj

@@ -35,8 +35,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from .._validate import finite_array, positive
 from ..errors import InputError
 from ..kernels import KERNELS

@@ -5,7 +5,7 @@ that the candidates of each cell sit contiguously in memory; a cell's 3 x 3
 neighbourhood wraps periodically in x and is open in y.
 """
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 
 @njit(error_model="numpy")

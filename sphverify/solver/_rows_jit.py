@@ -20,8 +20,7 @@ not a frozen-lattice approximation.
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..operators._jit import MVT
 from ..walls._jit import FFP
 from ._viscous_jit import gaussian_pair_weight, is_gaussian, pair_weight, partial_sums

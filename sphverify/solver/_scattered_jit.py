@@ -23,8 +23,7 @@ appears twice): these are measurement loops, not the time-stepping hot path.
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..kernels._jit import shape, shape_derivative_over_q
 from ._neighbours_jit import sort_into_cells, wrapped_cell
 from ._viscous_jit import pair_weight_of

@@ -15,8 +15,7 @@ moved by more than the cells' x skin relative to each other).
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..walls._jit import FFP
 from ._neighbours_jit import sort_into_cells, sort_into_strips
 from ._records import STATS, Neighbours, Plan

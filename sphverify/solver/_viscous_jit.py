@@ -20,8 +20,9 @@ the rounding of their coordinates, consistent with the kernel's open support.
 import math
 
 import numpy as np
-from numba import njit, uint64
+from numba import uint64
 
+from .._jit import njit
 from ..kernels._jit import shape_derivative_over_q
 from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_over_q_sq
 from ..operators._jit import MVT, direction_weight

@@ -19,8 +19,7 @@ References: H. Takeda, S. M. Miyama, M. Sekiya, Prog. Theor. Phys. 92 (1994)
 Phys. 136 (1997) 214-226 (fixed boundary particles); the seed paper, sec. IV.
 """
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..walls._jit import FFP, TAKEDA, mirror_rule
 
 FLUID, BOTTOM, TOP = 0, 1, 2

@@ -39,8 +39,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from .._validate import choice
 from ..errors import InputError
 from ..walls._jit import GP_ASM, TAKEDA

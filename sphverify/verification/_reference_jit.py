@@ -24,8 +24,7 @@ pair weight (one compiled copy of every kernel).
 import math
 
 import numpy as np
-from numba import njit
-
+from .._jit import njit
 from ..solver._viscous_jit import pair_weight
 from ..walls._jit import TAKEDA, mirror_rule
 

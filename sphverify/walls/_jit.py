@@ -3,8 +3,7 @@
 Each function returns the extended tangential velocity at a source height
 ``yp < 0`` as seen from an evaluation point at height ``y >= 0``.
 """
-from numba import njit
-
+from .._jit import njit
 from ..fields import _jit as fj
 
 #: Private codes of the wall models (``Wall.code``), the ``wall_code`` of the compiled functions.
