@@ -23,6 +23,7 @@ same dt, same E_k). Requires PySPH (``pip install -e ".[pysph]"``).
 from __future__ import annotations
 
 import importlib.util
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,9 +38,13 @@ from pysph.sph.sph_compiler import SPHCompiler
 from sphverify.adapters.pysph import adami_wall_operator, pysph_kernel
 
 _CASE_FILE = Path(__file__).resolve().parents[1] / "benchmarks" / "pysph_case.py"
-_spec = importlib.util.spec_from_file_location("pysph_case", _CASE_FILE)
-pysph_case = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(pysph_case)
+if "pysph_case" in sys.modules:         # already imported by tests/benchmarks (its dir on sys.path)
+    pysph_case = sys.modules["pysph_case"]
+else:
+    _spec = importlib.util.spec_from_file_location("pysph_case", _CASE_FILE)
+    pysph_case = importlib.util.module_from_spec(_spec)
+    sys.modules["pysph_case"] = pysph_case
+    _spec.loader.exec_module(pysph_case)
 
 L, B, NU, UW = pysph_case.L, pysph_case.B, pysph_case.NU, pysph_case.UW
 XMIN, XMAX = pysph_case.XMIN, pysph_case.XMAX
