@@ -447,10 +447,11 @@ def verify_pysph(operator: PySPHOperator, **options):
 
     if not isinstance(operator, PySPHOperator):
         raise InputError(f"`operator` must be a PySPHOperator, got {type(operator).__name__}")
-    for k in ("kernel", "eta2"):
+    own = {"kernel": operator.kernel_id, "eta2": operator.eta2}
+    for k, v in own.items():
         if k in options:
-            raise InputError(f"`{k}` is the operator's own ({k} = {getattr(operator, k + '_id', None) or getattr(operator, k)!r}); "
-                             f"call sphverify.verify_operator to pass another")
+            raise InputError(f"`{k}` is the operator's own ({k} = {v!r}); call sphverify.verify_operator to "
+                             f"pass another")
     eta2 = 0.0 if operator.eta2 is None else operator.eta2
     return verify_operator(operator, kernel=operator.kernel_id, eta2=eta2, **options)
 
@@ -462,19 +463,42 @@ def _dev(x: float) -> str:
 
 
 def _verdict(v) -> str:
-    if v.order is None:
-        return v.behaviour
+    if v.behaviour == "stagnates":
+        return f"stagnates at {v.limit:.3g}"
     if math.isinf(v.order):
         return f"{v.behaviour} (exact)"
     return f"{v.behaviour}, p = {v.order:.2f}"
+
+
+def _wall_cells(rep) -> tuple:
+    """(behaves like, deviations from the walls with the identified fluid operator) of a report.
+
+    Deviations within 1e-9 relative count as tied (round-off decides nothing): the nearest is
+    then the first of ``REFERENCE_WALLS``.
+    """
+    from ..verification.operator_check import REFERENCE_WALLS
+
+    b = rep.behaves_like
+    op = rep.fluid.operator if rep.fluid.matched else b.operator
+    devs = [(w, b.deviations[f"{w} × {op}"]) for w in REFERENCE_WALLS]
+    low = min(d for _, d in devs)
+    near = next(w for w, d in devs if d <= low * (1.0 + 1e-9))
+    if b.matched:
+        first = f"{' ≡ '.join(b.equivalent)} ({_dev(b.deviation)})"
+    else:
+        first = f"no built-in model; nearest {near} × {op} ({_dev(low)})"
+    order = sorted(devs, key=lambda wd: (float(f"{wd[1]:.3g}"), REFERENCE_WALLS.index(wd[0])))
+    return first, ", ".join(f"{w} {_dev(d)}" for w, d in order)
 
 
 def walls_table(*, kernels=WALLS_TABLE_KERNELS, h=(0.1, 0.05, 0.025), dx_over_h=0.5) -> str:
     """What PySPH's walls behave like: a Markdown table computed by :func:`verify_pysph`.
 
     One row per ready-made operator x kernel: the fluid operator identified, the nearest
-    built-in wall x operator and its deviation, the next one, the verdicts of the first-row
-    error on the linear, quadratic and sine fields, and the shear defect at h = :data:`TABLE_H`.
+    built-in wall x operator and its deviation (max over fields, h and probe rows, scaled as in
+    ``verify_operator``), the deviation from every built-in wall with that fluid operator, the
+    verdicts of the first-row error on the linear, quadratic and sine fields, and the shear
+    defect at h = :data:`TABLE_H`.
 
     Parameters
     ----------
@@ -490,21 +514,19 @@ def walls_table(*, kernels=WALLS_TABLE_KERNELS, h=(0.1, 0.05, 0.025), dx_over_h=
     str
         The table (Markdown, no trailing newline).
     """
-    rows = ["| PySPH 1.0b2 wall | kernel | fluid operator | behaves like (deviation) | next nearest | linear | "
-            "quadratic | sine | shear defect (h = 0.05) |",
+    rows = ["| PySPH 1.0b2 wall | kernel | fluid operator | behaves like (deviation) | deviation from each wall "
+            "(same operator) | linear | quadratic | sine | shear defect (h = 0.05) |",
             "|---|---|---|---|---|---|---|---|---|"]
-    for make in (fixed_wall_operator, adami_wall_operator):
+    for make, wall in ((fixed_wall_operator, "fixed wall particles (`LaminarViscosity`)"),
+                       (adami_wall_operator, "Adami (`SetWallVelocity` + `SolidWallNoSlipBC`)")):
         for k in kernels:
             op = make(k)
             rep = verify_pysph(op, h=h, dx_over_h=dx_over_h)
-            b, f = rep.behaves_like, rep.fluid
-            near = f"{'' if b.matched else 'none; nearest '}{' ≡ '.join(b.equivalent)} ({_dev(b.deviation)})"
-            others = sorted((d, lab) for lab, d in b.deviations.items() if lab not in b.equivalent)
-            nxt = f"{others[0][1]} ({_dev(others[0][0])})" if others else "-"
+            f = rep.fluid
             fl = f"{f.operator.upper()}, eta2 = {f.eta2:.3g}, c = {f.factor:.6g}" if f.matched else f.describe()
+            near, devs = _wall_cells(rep)
             sd = rep.shear_defect("linear", TABLE_H)
-            wall = "fixed wall particles" if make is fixed_wall_operator else "Adami (SolidWallNoSlipBC)"
-            rows.append(f"| {wall} | {op.kernel_id} | {fl} | {near} | {nxt} | {_verdict(rep.verdict('linear'))} | "
+            rows.append(f"| {wall} | `{op.kernel_id}` | {fl} | {near} | {devs} | {_verdict(rep.verdict('linear'))} | "
                         f"{_verdict(rep.verdict('quadratic'))} | {_verdict(rep.verdict('sine'))} | "
                         f"{'-' if sd is None else format(sd, '.4g')} |")
     return "\n".join(rows)
