@@ -46,7 +46,8 @@ def add_parser(subparsers):
     p.add_argument("--t-end", type=float, default=None,
                    help="run to this time instead of the paper's stopping criterion")
     p.add_argument("--dt-factor", type=float, default=0.125, help="C in dt = C h^2/nu (default: %(default)s)")
-    p.add_argument("--eta2", type=float, default=0.0, help="regularisation eta^2 (default: %(default)s)")
+    p.add_argument("--eta2", type=float, default=0.0, help="pair regularisation r^2/(r^2 + eta2 h^2), in units of h^2 "
+                   "(Morris 1997, PySPH eta=0.01: 0.01; default: %(default)s)")
     p.add_argument("--allow-unstable", action="store_true", help="skip the stability check of --dt-factor")
     p.add_argument("--solver", default="auto", choices=SOLVERS,
                    help="every particle, one velocity per lattice row, or auto (default: %(default)s)")

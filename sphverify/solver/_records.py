@@ -16,7 +16,7 @@ __all__ = ["PairModel", "ChannelGeometry", "WallState", "FixedParticles", "Neigh
 
 #: What the pair weight of one operator and kernel needs: the private codes, the smoothing length,
 #: ``scale`` = sigma_2 / h^4 (the factor of (1/r) dW/dr), the operator's ``prefactor`` c, the
-#: regularisation ``eta2`` and the open support edge ``r2_open`` (a pair counts iff r^2 < r2_open).
+#: regularisation ``eta2`` (absolute: the eta2 h^2 added to r^2) and the open support edge ``r2_open`` (a pair counts iff r^2 < r2_open).
 PairModel = namedtuple("PairModel", ["kernel_code", "operator_code", "h", "scale", "prefactor", "eta2",
                                      "r2_open"])
 
@@ -77,13 +77,14 @@ def pair_model(kernel, operator, h, eta2, r2_open) -> PairModel:
     h : float
         Smoothing length, > 0.
     eta2 : float
-        Regularisation eta^2 >= 0 of the pair term.
+        Regularisation of the pair factor r^2 / (r^2 + eta2 h^2), in units of h^2, >= 0
+        (stored in the record as the absolute eta2 h^2 the compiled code adds to r^2).
     r2_open : float
         Squared interaction radius, shrunk so that pairs at the support edge never count.
     """
     h = float(h)
     return PairModel(int(kernel.code), int(operator.code), h, float(kernel.norm(2) / h**4),
-                     float(operator.prefactor(2)), float(eta2), float(r2_open))
+                     float(operator.prefactor(2)), float(eta2) * h * h, float(r2_open))
 
 
 def channel_geometry(lattice) -> ChannelGeometry:

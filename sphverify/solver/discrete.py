@@ -92,7 +92,8 @@ class Channel:
     L, B : float
         Periodic length and channel width.
     eta2 : float
-        Regularisation eta^2 >= 0 of the pair term (0: none; Morris et al.: 0.01 h^2).
+        Regularisation of the pair factor r^2 / (r^2 + eta2 h^2), in units of h^2, >= 0
+        (0: none; Morris et al. 1997's eta = 0.1 h and PySPH's ``eta=0.01``: 0.01).
     physics : sphverify.scenes.Physics, optional
         The parts the scene uses; checked against the particle solver
         (``physics.check_supported()``) and used by :meth:`plan` to skip the
@@ -112,7 +113,7 @@ class Channel:
             raise InputError(f"`dx_over_h` must be in (0, 1], got {dx_over_h!r}")
         self.eta2 = finite("eta2", eta2)
         if self.eta2 < 0:
-            raise InputError(f"`eta2` must be >= 0, got {eta2!r}")
+            raise InputError(f"`eta2` must be >= 0 (in units of h^2), got {eta2!r}")
         self.lattice = Lattice(h=h, dx=r * h, support=self.kernel.support, L=positive("L", L),
                                B=positive("B", B))
         lat = self.lattice
@@ -222,9 +223,10 @@ def discrete_laplacian(field, wall, operator, kernel, h, dx_over_h, *, Uw=0.0, U
     r"""Discrete SPH Laplacian of u = (f(y), 0) on the channel lattice, per lattice row.
 
     .. math:: (L f)_a = c\sum_b V\,(f(y_a) - \tilde f_b)\,g(\mathbf e_{ab})\,
-              \frac{1}{r}\frac{dW}{dr}(r_{ab})\,\frac{r_{ab}^2}{r_{ab}^2+\eta^2},
+              \frac{1}{r}\frac{dW}{dr}(r_{ab})\,\frac{r_{ab}^2}{r_{ab}^2+\eta_2 h^2},
 
-    over fluid particles and the wall model's sources (see ``_walls_jit``).
+    over fluid particles and the wall model's sources (see ``_walls_jit``), with
+    :math:`\eta_2` = `eta2` in units of h^2.
     Fluid at ((i + 1/2) dx - L/2, (j + 1/2) dx), walls at y = 0 (velocity `Uw`)
     and y = B (velocity `Uw_top`, default f(B)).
 

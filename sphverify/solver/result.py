@@ -37,6 +37,8 @@ class SimulationResult:
         state: minus / plus the x-force of that wall's sources on the fluid per unit length.
     wall_shear_exact : tuple of float
         The same for the exact profile at the final time.
+    eta2 : float
+        The pair regularisation r^2 / (r^2 + eta2 h^2), in units of h^2 (``simulate``'s).
     solver : str
         Which solver ran: ``"particles"`` or ``"rows"`` (``simulate``'s ``solver``).
     steps : int
@@ -107,7 +109,7 @@ class SimulationResult:
     def summary(self) -> str:
         """A few lines: setup, E_k deviation next to the operator's bulk bias, profile and wall errors."""
         return (f"{self.scene} {self.wall} {self.operator} {self.kernel} h={self.h:g} dx={self.dx:g} "
-                f"eta2={self.eta2:g}\n"
+                f"eta2={self.eta2:g}h²\n"
                 f"  solver={self.solver} steps={self.steps} t={self.times[-1]:.6g} stopped_by={self.stopped_by} "
                 f"wall_time={self.wall_time:.3g}s\n"
                 f"  E_k={self.kinetic_energy[-1]:.10g} E0={self.kinetic_energy_exact:.10g} "

@@ -1,9 +1,9 @@
 r"""The discrete SPH Laplacian on scattered particles in the x-periodic channel.
 
 .. math:: (L u)_a = c\sum_b V_b\,(u_a - \tilde u_b)\,g(\mathbf e_{ab})\,
-          \frac{1}{r}\frac{dW}{dr}(r_{ab})\,\frac{r_{ab}^2}{r_{ab}^2+\eta^2}
+          \frac{1}{r}\frac{dW}{dr}(r_{ab})\,\frac{r_{ab}^2}{r_{ab}^2+\eta_2 h^2}
 
-over fluid particles at arbitrary positions (walls at y = 0 and y = B, x
+(:math:`\eta_2` = ``eta2``, in units of h^2) over fluid particles at arbitrary positions (walls at y = 0 and y = B, x
 periodic with period L) and the wall model's sources:
 
 - ``gp-asm`` / ``gp-u0m``: ghosts at the mirror images of the fluid particles
@@ -63,7 +63,8 @@ class ScatteredChannel:
         ``(x, y)`` of the FFP particles (only with ``wall="ffp"``); each y < 0
         (bottom wall) or > B (top wall). Default: the lattice rows.
     eta2 : float
-        Regularisation eta^2 >= 0 of the pair term.
+        Regularisation of the pair factor r^2 / (r^2 + eta2 h^2), in units of h^2, >= 0
+        (as ``Channel``).
 
     Raises
     ------

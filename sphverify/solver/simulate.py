@@ -290,8 +290,9 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
     dt_factor : float
         C in dt = C h^2 / nu, > 0 (0.125: the viscous limit of Morris et al. 1997).
     eta2 : float
-        Regularisation :math:`\eta^2 \ge 0` in :math:`r^2 + \eta^2` (absolute units;
-        Morris et al. use 0.01 h^2). Default 0, as the continuous operator.
+        Regularisation of the pair factor :math:`r^2/(r^2 + \eta_2 h^2)`, in units of
+        h^2, >= 0 (Morris et al. 1997's :math:`\eta = 0.1h` and PySPH's ``eta=0.01`` are
+        ``eta2=0.01``). Default 0, as the continuous operator.
     allow_unstable : bool
         Skip the stability check of `dt_factor` (for stability studies).
     save_times : sequence of float

@@ -68,12 +68,12 @@ def test_support_edge_decision_is_independent_of_coordinate_rounding(shift):
 ])
 @pytest.mark.parametrize("h", [0.1, 0.05])
 def test_bulk_bias_of_quadratic_within_measured_bounds(op, kernel, eta2_h2, ratio, lo, hi, h):
-    ch = Channel("gp-asm", op, kernel, h, ratio, eta2=eta2_h2 * h * h)
+    ch = Channel("gp-asm", op, kernel, h, ratio, eta2=eta2_h2)
     bias = bulk_laplacian_of_quadratic(ch) - 1.0
     assert lo <= bias <= hi
     # the same number from the cell-list solver at mid-channel of a tall channel
     B = 2.0 if kernel == "gaussian3" else 3.0
-    y, v = discrete_laplacian("quadratic", "gp-asm", op, kernel, h, ratio, B=B, L=2.0, eta2=eta2_h2 * h * h)
+    y, v = discrete_laplacian("quadratic", "gp-asm", op, kernel, h, ratio, B=B, L=2.0, eta2=eta2_h2)
     assert v[len(y) // 2].mean() - 1.0 == pytest.approx(bias, abs=1e-11)
 
 
@@ -83,7 +83,8 @@ def test_mvt_eta2_bias_tends_to_its_continuum_value_for_the_gaussian():
     exact = -eps + eps**2 * np.exp(eps) * exp1(eps)           # -0.959 %
     errs = []
     for ratio in (0.5, 0.25, 0.125):
-        ch = Channel("gp-asm", "mvt", "gaussian", 1.0, ratio, L=6 * 2 * 3.0, B=1.0, eta2=eps)
+        # h = 0.5: eta2 is in units of h^2 (the pair factor r^2 / (r^2 + eta2 h^2)), so eps is the same at any h
+        ch = Channel("gp-asm", "mvt", "gaussian", 0.5, ratio, L=6 * 2 * 1.5, B=1.0, eta2=eps)
         errs.append(abs(bulk_laplacian_of_quadratic(ch) - 1.0 - exact))
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 2e-5 and errs[0] < 1e-3

@@ -49,8 +49,8 @@ def test_rows_reproduce_particles_from_rest_to_the_criterion(wall):
     _assert_same(a, b)
 
 
-@pytest.mark.parametrize("kernel, eta2", [("gaussian", 0.0), ("wendland-c2", 0.0), ("quintic-spline", 1e-4),
-                                          ("gaussian3", 1e-4)])
+@pytest.mark.parametrize("kernel, eta2", [("gaussian", 0.0), ("wendland-c2", 0.0), ("quintic-spline", 0.01),
+                                          ("gaussian3", 0.01)])     # units of h^2 (h = 0.1)
 @pytest.mark.parametrize("operator", OPERATORS)
 def test_rows_reproduce_particles_for_other_kernels_and_eta2(kernel, eta2, operator):
     a, b = _both("couette", "takeda", operator, kernel=kernel, eta2=eta2, h=0.1, dx_over_h=0.5, t_end=1.0)

@@ -209,9 +209,9 @@ def test_criterion_per_step_stops_finer_runs_earlier():
 
 
 def test_eta2_bias_is_reported_next_to_the_energy():
-    r = simulate("couette", "gp-asm", "mvt", h=H, t_end=DT_C, eta2=0.01 * H * H)
+    r = simulate("couette", "gp-asm", "mvt", h=H, t_end=DT_C, eta2=0.01)     # units of h^2: eta = 0.1 h
     assert -0.0100 < r.bulk_bias < -0.0090      # Morris's regularisation: ~1 % at every h
-    assert r.eta2 == pytest.approx(1e-4)
+    assert r.eta2 == 0.01
 
 
 @pytest.mark.parametrize("wall, bounds", [

@@ -116,13 +116,13 @@ def test_strip_sort_halo_columns_copy_the_wrapped_columns():
 
 @pytest.mark.parametrize("kernel", ["gaussian3", "gaussian", "wendland-c2"])
 @pytest.mark.parametrize("wall", ["gp-asm", "gp-u0m", "ffp", "takeda"])
-@pytest.mark.parametrize("op,eta2", [("mvt", 0.0), ("mvt", 1e-4), ("mcgvt", 0.0)])
+@pytest.mark.parametrize("op,eta2", [("mvt", 0.0), ("mvt", 1e-4), ("mcgvt", 0.0)])     # absolute eta^2
 def test_vectorised_halved_loop_matches_the_one_sided_reference(kernel, wall, op, eta2):
     """Sheared, row-shifted lattice; L = 3 interaction radii for the Gaussian (the fewest columns)."""
     k = KERNELS.resolve(kernel)
     h = 0.1 if k.code != 0 else 0.05
     L = 2.0 if k.code != 0 else 0.925          # 3 cells of >= 6h: ncx = 3
-    ch = Channel(wall, op, kernel, h, 0.5, L=L, eta2=eta2)
+    ch = Channel(wall, op, kernel, h, 0.5, L=L, eta2=eta2 / (h * h))
     lat = ch.lattice
     rng = np.random.default_rng(3)
     x, y, row = lat.fluid()
