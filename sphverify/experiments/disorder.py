@@ -88,6 +88,7 @@ from ..errors import InputError
 from ..fields import FIELDS
 from ..kernels import KERNELS
 from ..operators import OPERATORS
+from ..scenes._lattice import perturb
 from ..scenes.poiseuille import PoiseuilleScene
 from ..solver._scattered_jit import neighbour_pairs, shifting_step
 from ..solver._walls_jit import build_sources
@@ -357,51 +358,6 @@ class FewNeighboursStudy(DisorderStudy):
 
 
 # ------------------------------------------------------------------ arrangements
-def perturb(x, y, eps, dx, rng, inside):
-    """Add displacements uniform in [-eps dx/2, eps dx/2]^2; redraw (both components) where ``inside`` fails.
-
-    Offending particles are redrawn until none is left (never clipped). The first draw is
-    ``rng.uniform(-a, a, size=(n, 2))``, a = eps dx / 2; redraws follow in order.
-
-    Parameters
-    ----------
-    x, y : ndarray, shape (n,)
-        Positions before the displacement.
-    eps : float
-        Amplitude in units of dx/2, >= 0.
-    dx : float
-        Lattice spacing.
-    rng : numpy.random.Generator
-        The source of the draws.
-    inside : callable
-        ``inside(idx, y_new)`` is a boolean array: True where the displaced particles
-        ``idx`` are allowed at heights ``y_new``.
-
-    Returns
-    -------
-    x, y : ndarray, shape (n,)
-        The displaced positions (x not wrapped).
-
-    Raises
-    ------
-    InputError
-        When 1000 rounds of redraws leave particles outside (eps too large).
-    """
-    a = 0.5 * eps * dx
-    d = rng.uniform(-a, a, size=(x.size, 2))
-    idx = np.arange(x.size)
-    bad = ~inside(idx, y + d[:, 1])
-    for _ in range(1000):                    # each round redraws a shrinking set
-        if not bad.any():
-            break
-        idx = np.flatnonzero(bad)
-        d[idx] = rng.uniform(-a, a, size=(idx.size, 2))
-        bad[idx] = ~inside(idx, y[idx] + d[idx, 1])
-    else:
-        raise InputError(f"`eps` = {eps!r}: displacements keep crossing the walls (eps too large)")
-    return x + d[:, 0], y + d[:, 1]
-
-
 def _wrap(x, L):
     return x - L * np.floor((x + 0.5 * L) / L)
 

@@ -24,7 +24,8 @@ MARKER = "sph_operator"
 #: What the gate expects (the rest of the marker's keys go to ``verify_operator``).
 GATE_KEYS = ("behaves_like", "operator", "tol", "verdicts")
 #: The options of ``verify_operator`` the marker passes on (``kernel`` is required).
-VERIFY_KEYS = ("kernel", "dx_over_h", "h", "fields", "Uw", "eta2", "rho0", "periodic", "margin", "perturbation")
+VERIFY_KEYS = ("kernel", "dx_over_h", "h", "fields", "Uw", "eta2", "rho0", "periodic", "margin", "perturbation",
+               "seed")
 
 
 def _verdict_spec(field: str, spec) -> tuple:

@@ -20,6 +20,16 @@ offset):
   highest probe in y; with ``periodic=True`` it is x-periodic instead,
   :math:`x \in [-P/2, P/2)`, P the smallest multiple of 2 dx with P >= 2 margin radius.
 
+Perturbed strips (``perturbation`` = ε > 0, the redraw-not-clip arrangement of the stress
+studies, ``scenes._lattice.perturb``): every fluid particle displaced uniformly in
+[-ε dx/2, ε dx/2]^2 with ``numpy.random.default_rng(seed)``, in units of dx (every h of a
+ladder sees the same arrangement, scaled: the strip stays self-similar); a draw reaching
+y <= 0 is redrawn. Volumes, masses and densities keep their lattice values (equal-mass
+particles). The wall particles are *not* perturbed: they stay on their lattice rows, as
+wall particles of a production code are placed once and never move. The probes are the
+particles of the lattice column i = 0, sorted by their displaced y (their x within ε dx/2
+of 0).
+
 Everything that depends only on the lattice (the integer offsets, the probe indices) is
 built once per (radius/dx, margin, periodic) and cached; the arrays of a case are fresh,
 float64, C-contiguous and read-only on every call.
@@ -36,13 +46,17 @@ from .._validate import finite, flag, positive
 from ..errors import InputError
 from ..fields import FIELDS, Field
 from ..kernels import KERNELS, Kernel
+from ..scenes._lattice import perturb
 from ..solver.lattice import UNBOUNDED_CUTOFF
 
 __all__ = ["Particles", "OperatorCase", "operator_case", "strip_options", "StripOptions", "interaction_radius",
-           "PROBE_REACH"]
+           "PROBE_REACH", "MAX_PERTURBATION"]
 
 #: The probe column reaches at least this many interaction radii above the wall.
 PROBE_REACH = 3.0
+
+#: Largest disorder ε: displacements up to dx/2 keep every particle in its lattice cell (and above the wall).
+MAX_PERTURBATION = 1.0
 
 #: Largest number of fluid particles of one strip (a guard against dx/h -> 0).
 MAX_STRIP_PARTICLES = 2_000_000
@@ -117,6 +131,10 @@ class OperatorCase:
         The x-period P of a periodic strip, None for an open one.
     margin : float
         The strip's reach beyond the probes, in interaction radii (plus dx).
+    perturbation : float
+        The disorder ε of the fluid positions (0: the lattice).
+    seed : int
+        The seed of the displacements.
     """
 
     h: float
@@ -133,6 +151,8 @@ class OperatorCase:
     wall_y: float = 0.0
     period: float | None = None
     margin: float = 2.0
+    perturbation: float = 0.0
+    seed: int = 0
 
     @property
     def slip(self) -> bool:
@@ -141,6 +161,8 @@ class OperatorCase:
 
     def __repr__(self):
         kind = "open" if self.period is None else f"periodic P={self.period:g}"
+        if self.perturbation:
+            kind += f", perturbed ε={self.perturbation:g} seed={self.seed}"
         return (f"OperatorCase(field={self.field.id!r}, kernel={self.kernel.id!r}, h={self.h:g}, dx={self.dx:g}, "
                 f"{len(self.fluid)} fluid, {len(self.wall)} wall, {self.probe.size} probes, {kind})")
 
@@ -154,12 +176,14 @@ def interaction_radius(kernel: Kernel) -> float:
 class _Strip:
     """The lattice of a case in units of dx (integer offsets), shared by every h and field."""
 
-    fi: np.ndarray       # fluid column i (x = i dx)
-    fj: np.ndarray       # fluid row j (y = (j + 1/2) dx)
+    fi: np.ndarray       # fluid column i (x = i dx on the lattice)
+    fj: np.ndarray       # fluid row j (y = (j + 1/2) dx on the lattice)
     wi: np.ndarray       # wall column
     wk: np.ndarray       # wall row k (y = -(k + 1/2) dx)
-    probe: np.ndarray    # indices into the fluid of the column i = 0, by j
+    probe: np.ndarray    # indices into the fluid of the column i = 0, sorted by y
     period: int | None   # the period in units of dx (None: open)
+    fx: np.ndarray       # fluid x / dx (i, or i + a displacement on a perturbed strip)
+    fy: np.ndarray       # fluid y / dx (j + 1/2, or displaced)
 
 
 @lru_cache(maxsize=64)
@@ -186,13 +210,36 @@ def _strip(R: float, margin: float, periodic: bool) -> _Strip:
     wi = cols[wi]
     probe = np.flatnonzero((fi == 0) & (fj <= jp))
     probe = probe[np.argsort(fj[probe], kind="stable")]
-    for a in (fi, fj, wi, wk, probe):
+    fx, fy = fi.astype(np.float64), fj + 0.5
+    for a in (fi, fj, wi, wk, probe, fx, fy):
         a.setflags(write=False)
-    return _Strip(fi=fi, fj=fj, wi=wi, wk=wk, probe=probe.astype(np.int64), period=period)
+    return _Strip(fi=fi, fj=fj, wi=wi, wk=wk, probe=probe.astype(np.int64), period=period, fx=fx, fy=fy)
+
+
+@lru_cache(maxsize=64)
+def _perturbed_strip(R: float, margin: float, periodic: bool, eps: float, seed: int) -> _Strip:
+    """The strip of :func:`_strip` with its fluid particles displaced (cached: one draw per lattice, eps, seed).
+
+    Displacements uniform in [-eps dx/2, eps dx/2]^2 (``scenes._lattice.perturb``, drawn by
+    ``numpy.random.default_rng(seed)`` in units of dx, so every h of a ladder sees the same
+    arrangement scaled); a draw that would put a particle at or below the wall (y <= 0) is
+    redrawn, never clipped; on a periodic strip x is wrapped into [-P/2, P/2). The wall
+    particles stay on their lattice rows. The probes are the particles of the lattice column
+    i = 0, sorted by their displaced y.
+    """
+    base = _strip(R, margin, periodic)
+    rng = np.random.default_rng(seed)
+    fx, fy = perturb(base.fi.astype(np.float64), base.fj + 0.5, eps, 1.0, rng, lambda idx, yn: yn > 0.0)
+    if base.period is not None:
+        fx = fx - base.period * np.floor((fx + 0.5 * base.period) / base.period)
+    probe = base.probe[np.argsort(fy[base.probe], kind="stable")]
+    for a in (fx, fy, probe):
+        a.setflags(write=False)
+    return _Strip(fi=base.fi, fj=base.fj, wi=base.wi, wk=base.wk, probe=probe, period=base.period, fx=fx, fy=fy)
 
 
 def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0,
-                  perturbation=0.0) -> OperatorCase:
+                  perturbation=0.0, seed=0) -> OperatorCase:
     r"""The :class:`OperatorCase` of one field, kernel and h.
 
     Parameters
@@ -217,7 +264,13 @@ def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0
     margin : float
         Reach of the strip beyond the probes, in interaction radii (plus dx), >= 1.
     perturbation : float
-        Only 0 (the lattice) in this version.
+        Disorder ε in [0, 1]: every fluid particle displaced uniformly in
+        [-ε dx/2, ε dx/2]^2 (redrawn, never clipped, where it would reach y <= 0; wrapped
+        into the period on a periodic strip). The wall particles stay on the lattice. 0:
+        the lattice.
+    seed : int
+        Seed of the displacements (``numpy.random.default_rng(seed)``, drawn in units of dx:
+        every h sees the same arrangement, scaled), >= 0.
 
     Returns
     -------
@@ -232,9 +285,9 @@ def operator_case(field, *, kernel, h, dx_over_h=0.5, Uw=0.0, eta2=0.0, rho0=1.0
     field = FIELDS.resolve(field, "field")
     h = positive("h", h)
     o = strip_options(kernel=kernel, dx_over_h=dx_over_h, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic,
-                      margin=margin, perturbation=perturbation)
+                      margin=margin, perturbation=perturbation, seed=seed)
     return _build_case(o.strip, field, o.kernel, h, o.dx_over_h * h, o.radius_over_h * h, o.Uw, o.eta2, o.rho0,
-                       o.margin)
+                       o.margin, o.perturbation, o.seed)
 
 
 @dataclass(frozen=True)
@@ -249,10 +302,12 @@ class StripOptions:
     periodic: bool
     margin: float
     radius_over_h: float
+    perturbation: float
+    seed: int
     strip: _Strip
 
 
-def strip_options(*, kernel, dx_over_h, Uw, eta2, rho0, periodic, margin, perturbation) -> StripOptions:
+def strip_options(*, kernel, dx_over_h, Uw, eta2, rho0, periodic, margin, perturbation, seed=0) -> StripOptions:
     """Check the options of :func:`operator_case` other than field and h (the one home of these checks).
 
     Parameters are those of :func:`operator_case`.
@@ -275,18 +330,25 @@ def strip_options(*, kernel, dx_over_h, Uw, eta2, rho0, periodic, margin, pertur
     margin = finite("margin", margin)
     if margin < 1.0:
         raise InputError(f"`margin` must be >= 1 (interaction radii beyond the probes), got {margin!r}")
-    if finite("perturbation", perturbation) != 0.0:
-        raise InputError(f"`perturbation` > 0 (disordered strips) is not implemented yet, got {perturbation!r}")
+    eps = finite("perturbation", perturbation)
+    if not 0.0 <= eps <= MAX_PERTURBATION:
+        raise InputError(f"`perturbation` must be in [0, {MAX_PERTURBATION:g}] (displacements uniform in "
+                         f"[-perturbation dx/2, perturbation dx/2]^2), got {perturbation!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"`seed` must be an int >= 0 (the seed of the perturbed strips), got {seed!r}")
     q = interaction_radius(kernel)
     return StripOptions(kernel=kernel, dx_over_h=r, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin,
-                        radius_over_h=q, strip=_strip(q / r, margin, periodic))
+                        radius_over_h=q, perturbation=eps, seed=int(seed),
+                        strip=_perturbed_strip(q / r, margin, periodic, eps, int(seed)) if eps > 0.0
+                        else _strip(q / r, margin, periodic))
 
 
-def _build_case(strip: _Strip, field, kernel, h, dx, radius, Uw, eta2, rho0, margin) -> OperatorCase:
-    fy = (strip.fj + 0.5) * dx
+def _build_case(strip: _Strip, field, kernel, h, dx, radius, Uw, eta2, rho0, margin, perturbation=0.0,
+                seed=0) -> OperatorCase:
+    fy = strip.fy * dx
     nf, nw = strip.fi.size, strip.wi.size
     vol, mass = dx * dx, rho0 * dx * dx
-    fluid = Particles(x=_frozen(strip.fi * dx), y=_frozen(fy), u=_frozen(Uw + field.value(fy)),
+    fluid = Particles(x=_frozen(strip.fx * dx), y=_frozen(fy), u=_frozen(Uw + field.value(fy)),
                       v=_frozen(np.zeros(nf)), volume=_frozen(np.full(nf, vol)), mass=_frozen(np.full(nf, mass)),
                       rho=_frozen(np.full(nf, rho0)))
     wall = Particles(x=_frozen(strip.wi * dx), y=_frozen(-(strip.wk + 0.5) * dx), u=_frozen(np.full(nw, Uw)),
@@ -296,4 +358,5 @@ def _build_case(strip: _Strip, field, kernel, h, dx, radius, Uw, eta2, rho0, mar
     probe.setflags(write=False)
     return OperatorCase(h=h, dx=dx, radius=radius, kernel=kernel, Uw=Uw, field=field, eta2=eta2, rho0=rho0,
                         fluid=fluid, wall=wall, probe=probe, wall_y=0.0,
-                        period=None if strip.period is None else strip.period * dx, margin=margin)
+                        period=None if strip.period is None else strip.period * dx, margin=margin,
+                        perturbation=perturbation, seed=seed)

@@ -37,7 +37,7 @@ from .operator_case import OperatorCase, _build_case, interaction_radius, strip_
 from .verdicts import Verdict, classify
 
 __all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", "EffectiveWall", "WallTerm",
-           "Comparison", "ReferenceOperator", "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS",
+           "Comparison", "ContinuousConvergence", "ReferenceOperator", "OperatorError", "OperatorAssertionError", "REFERENCE_WALLS",
            "REFERENCE_OPERATORS", "MODELS", "MATCH_TOL", "ROUNDOFF"]
 
 #: The wall signatures a user's operator is compared with ("truncated": no wall source at all).
@@ -353,6 +353,38 @@ class Comparison:
         return "\n".join(lines)
 
 
+@dataclass(frozen=True)
+class ContinuousConvergence:
+    """The discrete values against sphverify's continuous Laplacian of the nearest model, per dx/h, at one h.
+
+    Attributes
+    ----------
+    field : str
+    h : float
+    model : str
+        The label of the nearest model whose continuous Laplacian is compared with.
+    dx_over_h : tuple of float
+        The dx/h run.
+    gaps : tuple of float
+        max over the probes of |L/c - L_cont| / scale, per dx/h.
+    verdict : Verdict or None
+        The gaps' behaviour as dx/h -> 0 (``order``: the rate in dx/h); None with one dx/h.
+    """
+
+    field: str
+    h: float
+    model: str
+    dx_over_h: tuple
+    gaps: tuple
+    verdict: Verdict | None
+
+    def describe(self) -> str:
+        g = ", ".join(f"{x:.2e}" for x in self.gaps)
+        d = ", ".join(f"{x:g}" for x in self.dx_over_h)
+        v = "" if self.verdict is None else f": {self.verdict.describe()} in dx/h"
+        return f"{self.field} at h = {self.h:g}, dx/h = {d}: gap to continuous {self.model} {g}{v}"
+
+
 #: What each built-in model does to a flow: sphverify's measured results (README), labelled as such.
 FLOW_MEANING = {
     "gp-asm": "exact on linear fields: plane Couette is accepted exactly (kernels with a continuous derivative "
@@ -377,6 +409,7 @@ class _Run:
     """One field x h: the probe rows, the user's values, the exact values and every reference."""
 
     y: np.ndarray
+    x: np.ndarray
     L: np.ndarray
     exact: np.ndarray
     scale: float
@@ -396,6 +429,8 @@ class OperatorReport:
     kernel : str
         The kernel id.
     dx_over_h : float
+        The primary dx/h (the first of `dx_ladder`): what ``profile``, ``verdict``, the
+        norms and the shear defect read unless given another ``dx_over_h=``.
     h : tuple of float
         The ladder, as given.
     fields : tuple of str
@@ -414,6 +449,12 @@ class OperatorReport:
         (-1: a sign error), fits best, if at least ten times better than the nearest.
     notes : tuple of str
         Everything else the report says (slip tests, self-similarity, edge pairs, factors).
+    dx_ladder : tuple of float
+        Every dx/h run, as given (one entry for a single dx/h).
+    perturbation : float
+        The disorder ε of the strips (0: the lattice).
+    seed : int
+        The seed of the displacements.
     """
 
     name: str
@@ -431,8 +472,11 @@ class OperatorReport:
     effective_wall: EffectiveWall | None
     wall_term: WallTerm | None
     notes: tuple
-    _runs: dict = dc_field(repr=False)
-    _field_objects: dict = dc_field(repr=False)
+    dx_ladder: tuple = ()
+    perturbation: float = 0.0
+    seed: int = 0
+    _runs: dict = dc_field(default_factory=dict, repr=False)
+    _field_objects: dict = dc_field(default_factory=dict, repr=False)
     _continuous: dict = dc_field(default_factory=dict, repr=False)   # filled on first use (compiles the integrals)
 
     # ------------------------------------------------------------------ lookup
@@ -450,11 +494,25 @@ class OperatorReport:
         raise InputError(f"`h` = {h!r} is not on the ladder (within 1e-12 relative); valid: "
                          f"{', '.join(f'{x:g}' for x in self.h)}")
 
-    def _run(self, field, h) -> _Run:
-        return self._runs[(self._field(field), self._h_index(h))]
+    def _dx_index(self, dx_over_h) -> int:
+        if dx_over_h is None:
+            return 0
+        r = positive("dx_over_h", dx_over_h)
+        for k, rk in enumerate(self.dx_ladder):
+            if abs(rk - r) <= 1e-12 * rk:
+                return k
+        raise InputError(f"`dx_over_h` = {dx_over_h!r} was not run (within 1e-12 relative); valid: "
+                         f"{', '.join(f'{x:g}' for x in self.dx_ladder)}")
 
-    def profile(self, field, h):
-        """``(y, L, exact)`` at the probe column: heights, the operator's values, f''(y).
+    def _run(self, field, h, dx_over_h=None) -> _Run:
+        return self._runs[(self._field(field), self._h_index(h), self._dx_index(dx_over_h))]
+
+    def profile(self, field, h, dx_over_h=None):
+        """``(y, L, exact)`` at the probes: heights, the operator's values, f''(y).
+
+        On the lattice the probes are the column x = 0; on a perturbed strip they are the
+        particles of the lattice column i = 0, sorted by their displaced y (their x within
+        ε dx/2 of 0: :meth:`probe_positions`), and `y` are those displaced heights.
 
         Parameters
         ----------
@@ -462,11 +520,19 @@ class OperatorReport:
             One of the report's fields.
         h : float
             One of the ladder's h (matched within 1e-12 relative).
+        dx_over_h : float, optional
+            One of the dx/h run (matched within 1e-12 relative); None: the primary one
+            (:attr:`dx_over_h`).
         """
-        r = self._run(field, h)
+        r = self._run(field, h, dx_over_h)
         return r.y.copy(), r.L.copy(), r.exact.copy()
 
-    def model_profile(self, wall, operator, field, h) -> np.ndarray:
+    def probe_positions(self, field, h, dx_over_h=None):
+        """``(x, y)`` of the probes of :meth:`profile` (x = 0 on the lattice). Parameters as :meth:`profile`."""
+        r = self._run(field, h, dx_over_h)
+        return r.x.copy(), r.y.copy()
+
+    def model_profile(self, wall, operator, field, h, dx_over_h=None) -> np.ndarray:
         """sphverify's discrete (L u) of one built-in model at the probe rows of (field, h).
 
         Parameters
@@ -477,11 +543,13 @@ class OperatorReport:
             ``"mvt"`` or ``"mcgvt"``.
         field : str or Field
         h : float
+        dx_over_h : float, optional
+            As for :meth:`profile`.
         """
         _check_model(wall, operator)
-        return self._run(field, h).refs[(wall, operator)].copy()
+        return self._run(field, h, dx_over_h).refs[(wall, operator)].copy()
 
-    def compare(self, wall, operator, *, tol=MATCH_TOL) -> "Comparison":
+    def compare(self, wall, operator, *, tol=MATCH_TOL, dx_over_h=None) -> "Comparison":
         """Where the operator differs from one built-in model: per field, the rows (y/h) and the size.
 
         Parameters
@@ -492,42 +560,47 @@ class OperatorReport:
             ``"mvt"`` or ``"mcgvt"``.
         tol : float
             Scaled deviation above which a row counts as different, >= 0.
+        dx_over_h : float, optional
+            The dx/h to read (None: the primary one).
 
         Returns
         -------
         Comparison
             Printable; ``rows[field]`` the y/h of the differing rows (at every h: the lattice is
-            self-similar, so the rows are read at the finest h), ``deviation[field]`` the largest.
+            self-similar, so the rows are read at the finest h), ``deviation[field]`` the largest
+            over the h of that dx/h.
         """
         _check_model(wall, operator)
         tol = finite("tol", tol)
+        k = self._dx_index(dx_over_h)
         c = self._factor()
         rows, devs = {}, {}
         for key in self.fields:
             i = int(np.argmin(self.h))
-            r = self._runs[(key, i)]
+            r = self._runs[(key, i, k)]
             gap = np.abs(r.L / c - r.refs[(wall, operator)]) / r.scale
             rows[key] = tuple(float(v) for v in r.y[gap > tol] / self.h[i])
             devs[key] = max(float(np.max(np.abs(rj.L / c - rj.refs[(wall, operator)]))) / rj.scale
-                            for rj in (self._runs[(key, j)] for j in range(len(self.h))))
+                            for rj in (self._runs[(key, j, k)] for j in range(len(self.h))))
         return Comparison(name=self.name, model=_model_label(wall, operator), tol=tol, rows=rows, deviation=devs)
 
-    def scale(self, field, h) -> float:
+    def scale(self, field, h, dx_over_h=None) -> float:
         """The scale |f'(0)|/h + max|f''| that the deviations and the round-off floor are relative to."""
-        return self._run(field, h).scale
+        return self._run(field, h, dx_over_h).scale
 
-    def first_row_errors(self, field) -> np.ndarray:
-        """|L - f''| at the first probe row (y = dx/2), per h; below ROUNDOFF x scale set to 0."""
+    def first_row_errors(self, field, dx_over_h=None) -> np.ndarray:
+        """|L - f''| at the first probe row (y = dx/2; the lowest probe), per h; below ROUNDOFF x scale set to 0."""
         key = self._field(field)
+        k = self._dx_index(dx_over_h)
         out = []
         for i in range(len(self.h)):
-            r = self._runs[(key, i)]
+            r = self._runs[(key, i, k)]
             e = abs(float(r.L[0] - r.exact[0]))
             out.append(0.0 if e <= ROUNDOFF * r.scale else e)
         return np.array(out)
 
-    def verdict(self, field) -> Verdict:
-        """The Verdict (``behaviour``, ``order``, ...) of the first-row error as h -> 0.
+    def verdict(self, field, dx_over_h=None) -> Verdict:
+        """The Verdict (``behaviour``, ``order``, ...) of the first-row error as h -> 0 at fixed dx/h.
 
         An error below :data:`ROUNDOFF` of the scale |f'(0)|/h + max|f''| counts as exact (0).
 
@@ -535,21 +608,33 @@ class OperatorReport:
         ----------
         field : str or Field
             One of the report's fields.
+        dx_over_h : float, optional
+            One of the dx/h run; None: the primary one (:attr:`dx_over_h`).
         """
-        return classify(np.array(self.h), self.first_row_errors(field), 0.0)
+        return classify(np.array(self.h), self.first_row_errors(field, dx_over_h), 0.0)
 
     @property
     def norms(self) -> dict:
-        """Field -> ``{"h": ..., "norms": (ErrorNorms per h), "rates": {norm: ConvergenceFit}}``.
+        """:meth:`layer_norms` at the primary dx/h."""
+        return self.layer_norms()
+
+    def layer_norms(self, dx_over_h=None) -> dict:
+        """Field -> ``{"h": ..., "norms": (ErrorNorms per h), "rates": {norm: ConvergenceFit}}`` at one dx/h.
 
         Midpoint sums over the probe rows, each row a cell of height dx: L∞ = max|e|,
         L2 = (Σ e² dx)^½, L1 = Σ |e| dx, with e = L - f'' (round-off floor applied to each e).
+
+        Parameters
+        ----------
+        dx_over_h : float, optional
+            One of the dx/h run; None: the primary one.
         """
+        k = self._dx_index(dx_over_h)
         out = {}
         for key in self.fields:
             ns = []
             for i in range(len(self.h)):
-                r = self._runs[(key, i)]
+                r = self._runs[(key, i, k)]
                 e = r.L - r.exact
                 e = np.where(np.abs(e) <= ROUNDOFF * r.scale, 0.0, e)
                 ns.append(ErrorNorms(linf=float(np.max(np.abs(e))), l2=float(np.sqrt(np.sum(e * e) * r.dx)),
@@ -558,41 +643,54 @@ class OperatorReport:
             out[key] = {"h": self.h, "norms": tuple(ns), "rates": rates}
         return out
 
-    def shear_defect(self, field, h):
+    def shear_defect(self, field, h, dx_over_h=None):
         """(1/f'(0)) Σ_probe L_j dx for a linear field (f'' = 0), None for other fields.
 
         The fraction of the wall shear stress the wall model fails to transmit (1/2 for GP-U0M
         as dx/h -> 0, 0 for GP-ASM). L is divided by the factor c of the fluid identification;
         a defect below :data:`ROUNDOFF` counts as 0.
 
+        On a perturbed strip the sum runs over the probes (each a row of height dx), and the
+        wall-free operator is no longer exact on the linear field: the defect then mixes the
+        wall's and the disorder's errors.
+
         Parameters
         ----------
         field : str or Field
         h : float
+        dx_over_h : float, optional
+            As for :meth:`profile`.
         """
         key = self._field(field)
         f = self._field_objects[key]
         if not _is_linear(f):
             return None
-        r = self._run(key, h)
+        r = self._run(key, h, dx_over_h)
         d = float(np.sum(r.L) * r.dx / self._factor() / float(f.d1(0.0)))
         return 0.0 if abs(d) <= ROUNDOFF else d
 
     def deviation(self, wall, operator, field=None) -> float:
-        """Scaled deviation max |L/c - L_model| / scale from one built-in model (over one field, or all)."""
+        """Scaled deviation max |L/c - L_model| / scale from one built-in model (over one field, or all; every dx/h)."""
         _check_model(wall, operator)
         keys = self.fields if field is None else (self._field(field),)
         c = self._factor()
         return max(float(np.max(np.abs(r.L / c - r.refs[(wall, operator)])) / r.scale)
-                   for (k, i), r in self._runs.items() if k in keys)
+                   for key, r in self._runs.items() if key[0] in keys)
 
-    def continuous(self, field, h):
+    def continuous(self, field, h, dx_over_h=None):
         """sphverify's continuous Laplacian of the nearest model at the probe heights, or None.
 
         None for ``truncated`` (no continuous counterpart) and for eta2 > 0. Computed on first
         use (the first call in a process compiles the integrals: some seconds).
+
+        Parameters
+        ----------
+        field : str or Field
+        h : float
+        dx_over_h : float, optional
+            As for :meth:`profile`.
         """
-        key = (self._field(field), self._h_index(h))
+        key = (self._field(field), self._h_index(h), self._dx_index(dx_over_h))
         b = self.behaves_like
         if b.wall == "truncated" or self.eta2 != 0.0:
             return None
@@ -601,13 +699,46 @@ class OperatorReport:
                                               self.h[key[1]], self._runs[key].y, 0.0)
         return self._continuous[key].copy()
 
-    def continuous_gap(self, field, h):
+    def continuous_gap(self, field, h, dx_over_h=None):
         """max |L/c - L_cont| / scale against :meth:`continuous` (None where that is None)."""
-        cont = self.continuous(field, h)
+        cont = self.continuous(field, h, dx_over_h)
         if cont is None:
             return None
-        r = self._run(field, h)
+        r = self._run(field, h, dx_over_h)
         return float(np.max(np.abs(r.L / self._factor() - cont)) / r.scale)
+
+    def continuous_convergence(self, field, h=None) -> "ContinuousConvergence | None":
+        """The discrete values against the continuous Laplacian of the nearest model as dx/h -> 0 at fixed h.
+
+        The gap of every dx/h run (:meth:`continuous_gap`, max over the probes of
+        |L/c - L_cont| / scale) and its verdict in dx/h (order of convergence). At fixed dx/h
+        the lattice is self-similar, so a ladder of h alone cannot show this convergence; a
+        ladder of dx/h does.
+
+        Parameters
+        ----------
+        field : str or Field
+            One of the report's fields.
+        h : float, optional
+            One of the ladder's h; None: the smallest.
+
+        Returns
+        -------
+        ContinuousConvergence or None
+            None when there is no continuous counterpart (``truncated``, eta2 > 0).
+        """
+        key = self._field(field)
+        h = min(self.h) if h is None else self.h[self._h_index(h)]
+        gaps = [self.continuous_gap(key, h, r) for r in self.dx_ladder]
+        if gaps[0] is None:
+            return None
+        verdict = None
+        if len(gaps) >= 2:
+            g = np.array([0.0 if x <= ROUNDOFF else x for x in gaps])
+            verdict = classify(np.array(self.dx_ladder), g, 0.0)
+        b = self.behaves_like
+        return ContinuousConvergence(field=key, h=float(h), model=b.label, dx_over_h=tuple(self.dx_ladder),
+                                     gaps=tuple(float(x) for x in gaps), verdict=verdict)
 
     def _factor(self) -> float:
         f = self.fluid
@@ -623,6 +754,9 @@ class OperatorReport:
                  f"{b.deviation:.2g}, would mean (sphverify's measured results for it): {FLOW_MEANING[b.wall]}")
         if b.operator == "mcgvt":
             s += f"; {_MCGVT_NOTE}"
+        if self.perturbation > 0.0:
+            s += ("; these are lattice results: on disordered particles the stress studies (sphverify stress) "
+                  "measure the wall and bulk errors")
         return s
 
     # ------------------------------------------------------------------ gates
@@ -960,7 +1094,7 @@ def _name(operator) -> str:
 
 def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 0.025),
                     fields=("linear", "quadratic", "sine"), Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0,
-                    perturbation=0.0, results=None) -> OperatorReport:
+                    perturbation=0.0, seed=0, results=None) -> OperatorReport:
     r"""Run the manufactured-solution suite against a user's viscous operator and wall model.
 
     For every field f and h of the ladder the operator is called once on the
@@ -977,8 +1111,14 @@ def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 
     kernel : str or Kernel
         The kernel the operator uses (``KERNELS`` id or object); sets the strip and the references.
         Required, unless `results` is a directory whose ``manifest.json`` gives it.
-    dx_over_h : float
-        Particle spacing over h, in (0, 1].
+    dx_over_h : float or sequence of float
+        Particle spacing over h, in (0, 1]; or a ladder of them, strictly monotone (e.g.
+        ``(0.5, 0.25, 0.125)``): every field x h runs at every dx/h, and the report shows the
+        convergence of the discrete values at fixed h to sphverify's continuous Laplacian of
+        the nearest model (:meth:`OperatorReport.continuous_convergence`). The first entry is
+        the report's primary dx/h: ``profile``, ``verdict``, the norms and the shear defect
+        read it unless given another ``dx_over_h=``; the fingerprints (``behaves_like``) and
+        the fluid identification use every dx/h.
     h : sequence of float
         The ladder of smoothing lengths, >= 2 values, > 0, strictly monotone.
     fields : sequence of str or Field
@@ -996,7 +1136,14 @@ def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 
         The strip's reach beyond the probes, in interaction radii (plus dx), >= 1: 2 covers
         two chained sums (a wall extrapolation, then the viscous sum).
     perturbation : float
-        Disordered lattices; only 0 in this version.
+        Disorder ε in [0, 1]: the fluid particles of every case displaced uniformly in
+        [-ε dx/2, ε dx/2]^2 (the redraw-not-clip arrangement of the stress studies; see
+        ``operator_case``), the wall particles left on their lattice rows; the references are
+        sphverify's discrete operators on the same scattered particles (lattice volumes dx^2,
+        as ``solver.scattered.ScatteredChannel(volumes="lattice")``). 0: the lattice.
+    seed : int
+        Seed of the displacements, >= 0 (one arrangement in units of dx, the same for every
+        h and field).
     results : str, PathLike or Mapping, optional
         A code's stored results instead of `operator` (codes that are not Python; see
         ``sphverify.verification.operator_files``): a directory with one file per case
@@ -1035,46 +1182,51 @@ def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 
             raise TypeError("pass either `operator` or `results`, not both")
         operator, opts = results_operator(results, kernel=kernel, dx_over_h=dx_over_h, h=h, fields=fields, Uw=Uw,
                                           eta2=eta2, rho0=rho0, periodic=periodic, margin=margin,
-                                          perturbation=perturbation)
-        kernel, dx_over_h, h, fields, Uw, eta2, rho0, periodic, margin, perturbation = (
+                                          perturbation=perturbation, seed=seed)
+        kernel, dx_over_h, h, fields, Uw, eta2, rho0, periodic, margin, perturbation, seed = (
             opts["kernel"], opts["dx_over_h"], opts["h"], opts["fields"], opts["Uw"], opts["eta2"], opts["rho0"],
-            opts["periodic"], opts["margin"], opts["perturbation"])
+            opts["periodic"], opts["margin"], opts["perturbation"], opts["seed"])
     elif kernel is None:
         raise TypeError("verify_operator() needs `kernel` (a KERNELS id or Kernel)")
     if not callable(operator):
         raise TypeError(f"`operator` must be callable as operator(case) -> ndarray, got {type(operator).__name__}")
     hs = ladder("h", h)
     names, objs = _fields(fields)
-    o = strip_options(kernel=kernel, dx_over_h=dx_over_h, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic,
-                      margin=margin, perturbation=perturbation)
-    kern, r, q, strip = o.kernel, o.dx_over_h, o.radius_over_h, o.strip
-    Uw, eta2, rho0, periodic, margin = o.Uw, o.eta2, o.rho0, o.periodic, o.margin
-    jumps = _kernel_jumps(kern)
+    strips = [strip_options(kernel=kernel, dx_over_h=ri, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic,
+                            margin=margin, perturbation=perturbation, seed=seed) for ri in _dx_ladder(dx_over_h)]
+    o = strips[0]
+    kern, r, q = o.kernel, o.dx_over_h, o.radius_over_h
+    Uw, eta2, rho0, periodic, margin, eps, seed = o.Uw, o.eta2, o.rho0, o.periodic, o.margin, o.perturbation, o.seed
+    multi = len(strips) > 1
+    jumps = _kernel_jumps(kern) and eps == 0.0        # scattered particles: no pair sits at r = radius
     runs, cases, bulk_cases, bulk_U, bulk_S = {}, {}, [], [], []
     notes = []
     for name in names:
         f = objs[name]
         if float(f.value(0.0)) != 0.0:
             notes.append(f"field {name}: f(0) = {float(f.value(0.0)):.6g} != 0, a slip test (u(0+) != Uw)")
-        for i, hi in enumerate(hs):
-            case = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
-            user = _build_case(strip, f, kern, float(hi), r * hi, q * hi, Uw, eta2, rho0, margin)
-            L_all = _call(operator, user, f"field {name!r}, h = {hi:g}")
-            srt = _Sources(case)
-            probe = case.probe
-            y = case.fluid.y[probe].copy()
-            exact = f.d2(y)
-            S = _scale(f, y, hi)
-            refs = {m: _reference(case, srt, *m, probe) for m in MODELS}
-            edge_refs = {m: _reference(case, srt, *m, probe, edges=True) for m in MODELS} if jumps else {}
-            runs[(name, i)] = _Run(y=y, L=L_all[probe], exact=exact, scale=S, dx=r * hi, refs=refs,
-                                   edge_refs=edge_refs)
-            cases[(name, i)] = (case, srt)
-            bulk = probe[y >= BULK_FROM * q * hi]
-            if np.any(f.d2(case.fluid.y[bulk]) != 0.0):
-                bulk_cases.append((case, srt, bulk))
-                bulk_U.append(L_all[bulk])
-                bulk_S.append(np.full(bulk.size, S))
+        for k, so in enumerate(strips):
+            rk = so.dx_over_h
+            for i, hi in enumerate(hs):
+                args = (so.strip, f, kern, float(hi), rk * hi, q * hi, Uw, eta2, rho0, margin, eps, seed)
+                case, user = _build_case(*args), _build_case(*args)
+                where = f"field {name!r}, h = {hi:g}" + (f", dx/h = {rk:g}" if multi else "")
+                L_all = _call(operator, user, where)
+                srt = _Sources(case)
+                probe = case.probe
+                y = case.fluid.y[probe].copy()
+                exact = f.d2(y)
+                S = _scale(f, y, hi)
+                refs = {m: _reference(case, srt, *m, probe) for m in MODELS}
+                edge_refs = {m: _reference(case, srt, *m, probe, edges=True) for m in MODELS} if jumps else {}
+                runs[(name, i, k)] = _Run(y=y, x=case.fluid.x[probe].copy(), L=L_all[probe], exact=exact, scale=S,
+                                          dx=rk * hi, refs=refs, edge_refs=edge_refs)
+                cases[(name, i, k)] = (case, srt)
+                bulk = probe[y >= BULK_FROM * q * hi]
+                if np.any(f.d2(case.fluid.y[bulk]) != 0.0):
+                    bulk_cases.append((case, srt, bulk))
+                    bulk_U.append(L_all[bulk])
+                    bulk_S.append(np.full(bulk.size, S))
     U = np.concatenate(bulk_U) if bulk_U else np.empty(0)
     fluid = _identify(bulk_cases, U, np.concatenate(bulk_S) if bulk_S else np.empty(0), eta2)
     c = fluid.factor if (fluid.matched and fluid.factor) else 1.0
@@ -1087,19 +1239,34 @@ def verify_operator(operator=None, *, kernel=None, dx_over_h=0.5, h=(0.1, 0.05, 
         eff = _fit_wall_plane(runs, cases, c, (fluid.operator,) if fluid.matched else REFERENCE_OPERATORS, q, r)
         if eff is not None and not eff.deviation < 0.1 * bl.deviation:
             eff = None
-    notes += _notes(fluid, bl, names, objs, eta2)
+    notes += _notes(fluid, bl, names, objs, eta2, eps, seed, multi)
     if eff is not None:
         notes.insert(0, f"EFFECTIVE WALL: {eff.describe()}")
     if term is not None:
         notes.insert(0, f"WALL TERM: {term.describe()}")
     return OperatorReport(name=_name(operator), kernel=kern.id, dx_over_h=r, h=tuple(float(x) for x in hs),
                           fields=names, Uw=Uw, eta2=eta2, rho0=rho0, periodic=periodic, margin=margin, fluid=fluid,
-                          behaves_like=bl, effective_wall=eff, wall_term=term, notes=tuple(notes), _runs=runs,
+                          behaves_like=bl, effective_wall=eff, wall_term=term, notes=tuple(notes),
+                          dx_ladder=tuple(so.dx_over_h for so in strips), perturbation=eps, seed=seed, _runs=runs,
                           _field_objects=objs)
 
 
-def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
+def _dx_ladder(dx_over_h) -> tuple:
+    """`dx_over_h` as a tuple: one number, or a strictly monotone ladder (each checked by ``strip_options``)."""
+    if isinstance(dx_over_h, (str, bytes)):
+        raise InputError(f"`dx_over_h` must be a number in (0, 1] or a sequence of them, got {dx_over_h!r}")
+    if np.ndim(dx_over_h) == 0:
+        return (dx_over_h,)
+    return tuple(float(x) for x in ladder("dx_over_h", dx_over_h, min_points=1))
+
+
+def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2, eps=0.0, seed=0, multi=False) -> list:
     out = []
+    if eps > 0.0:
+        out.append(f"perturbed strips: fluid particles displaced uniformly in [-ε dx/2, ε dx/2]² with ε = {eps:g} "
+                   f"(seed {seed}, the same arrangement in units of dx at every h), wall particles on the lattice; "
+                   f"the probes are the particles of the lattice column x = 0 (their x within ε dx/2 of 0), and the "
+                   f"references are sphverify's operators on the same scattered particles")
     if fluid.has_factor and fluid.matched:
         out.append(f"FACTOR: the operator returns c·L with c = {fluid.factor:.10g}; if c is your ν, return L "
                    f"(the comparisons below divide by c)")
@@ -1113,7 +1280,9 @@ def _notes(fluid: FluidOperator, bl: BehavesLike, names, objs, eta2) -> list:
                    "only when r < radius); with this kernel's jump at the support that is a rounding choice, not an "
                    f"error (deviation with them counted: {bl.edge_deviation:.2g})")
     if any(_is_linear(objs[n]) or objs[n].is_polynomial and objs[n].poly.size <= 3 for n in names):
-        out.append("at fixed dx/h the lattice is self-similar: the linear and quadratic verdicts are decided by one h")
+        out.append("at fixed dx/h the " + ("perturbed strip" if eps > 0.0 else "lattice") + " is self-similar: the "
+                   "linear and quadratic verdicts are decided by one h" + ("; the dx/h ladder shows the convergence "
+                   "to the continuous Laplacian at fixed h" if multi else ""))
     if eta2 != 0.0:
         out.append("eta2 > 0: no continuous counterpart; the continuous comparison is left out")
     for f, labs in bl.equivalent_on.items():

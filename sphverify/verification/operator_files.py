@@ -60,7 +60,8 @@ FORMAT = "sphverify-cases/1"
 #: The extensions of a result file, in the order they are looked for.
 RESULT_EXTENSIONS = (".txt", ".csv", ".npy")
 #: The options of a verification that the manifest records (those of ``verify_operator``).
-OPTIONS = ("kernel", "dx_over_h", "h", "fields", "Uw", "eta2", "rho0", "periodic", "margin", "perturbation")
+OPTIONS = ("kernel", "dx_over_h", "h", "fields", "Uw", "eta2", "rho0", "periodic", "margin", "perturbation",
+           "seed")
 #: The protocol in brief, as the manifest states it.
 PROTOCOL = ("For every case, return (L u)_a, the Laplacian of the x-velocity (not nu L u), at every fluid "
             "particle, in the order of fluid.csv (the fluid_* arrays of the .npz): write it as <case>.txt or "
@@ -110,7 +111,8 @@ class _Plan:
         for name in self.names:
             for i, hi in enumerate(self.hs):
                 yield name, i, _build_case(o.strip, self.objs[name], o.kernel, float(hi), o.dx_over_h * hi,
-                                           o.radius_over_h * hi, o.Uw, o.eta2, o.rho0, o.margin)
+                                           o.radius_over_h * hi, o.Uw, o.eta2, o.rho0, o.margin, o.perturbation,
+                                           o.seed)
 
 
 def _plan(opts: dict, *, exportable: bool = False) -> _Plan:
@@ -120,9 +122,12 @@ def _plan(opts: dict, *, exportable: bool = False) -> _Plan:
                         "manifest.json gives it")
     hs = ladder("h", opts["h"])
     names, objs = _fields(opts["fields"])
+    if not isinstance(opts["dx_over_h"], (str, bytes)) and np.ndim(opts["dx_over_h"]) != 0:
+        raise InputError(f"`dx_over_h` must be one number for cases in files (a ladder of dx/h is verified in "
+                         f"Python only), got {opts['dx_over_h']!r}")
     o = strip_options(kernel=opts["kernel"], dx_over_h=opts["dx_over_h"], Uw=opts["Uw"], eta2=opts["eta2"],
                       rho0=opts["rho0"], periodic=opts["periodic"], margin=opts["margin"],
-                      perturbation=opts["perturbation"])
+                      perturbation=opts["perturbation"], seed=opts["seed"])
     if exportable:      # the manifest names ids: a check rebuilds the cases from them
         if o.kernel.id not in KERNELS.ids() or KERNELS.resolve(o.kernel.id) is not o.kernel:
             raise InputError(f"`kernel` must be a KERNELS id to export cases (the manifest names it), "
@@ -133,7 +138,7 @@ def _plan(opts: dict, *, exportable: bool = False) -> _Plan:
                                  f"got {n!r}")
     options = {"kernel": o.kernel.id, "dx_over_h": o.dx_over_h, "h": [float(x) for x in hs], "fields": list(names),
                "Uw": o.Uw, "eta2": o.eta2, "rho0": o.rho0, "periodic": o.periodic, "margin": o.margin,
-               "perturbation": 0.0}
+               "perturbation": o.perturbation, "seed": o.seed}
     return _Plan(options=options, given=dict(opts), hs=hs, names=names, objs=objs, strip=o)
 
 
@@ -195,7 +200,7 @@ def _write_case(out: Path, name: str, case) -> dict:
 
 
 def export_cases(out, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("linear", "quadratic", "sine"),
-                 Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0, perturbation=0.0,
+                 Uw=0.0, eta2=0.0, rho0=1.0, periodic=False, margin=2.0, perturbation=0.0, seed=0,
                  force=False) -> CasesExport:
     """Write every case of the verification ``verify_operator(..., same options)`` runs, for a code to read.
 
@@ -224,7 +229,9 @@ def export_cases(out, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("l
     margin : float
         Reach of the strip beyond the probes, in interaction radii, >= 1.
     perturbation : float
-        Only 0 in this version.
+        Disorder ε in [0, 1] of the fluid positions (``verify_operator``'s).
+    seed : int
+        Seed of the displacements, >= 0.
     force : bool
         Write into a non-empty directory, replacing files of the same names (other files,
         results of an earlier export among them, are left alone).
@@ -239,7 +246,7 @@ def export_cases(out, *, kernel, dx_over_h=0.5, h=(0.1, 0.05, 0.025), fields=("l
         A bad option (named), a non-empty `out` without `force`, or an unwritable `out`.
     """
     plan = _plan(dict(kernel=kernel, dx_over_h=dx_over_h, h=h, fields=fields, Uw=Uw, eta2=eta2, rho0=rho0,
-                      periodic=periodic, margin=margin, perturbation=perturbation), exportable=True)
+                      periodic=periodic, margin=margin, perturbation=perturbation, seed=seed), exportable=True)
     force = flag("force", force)
     out = Path(out)
     if out.exists() and not out.is_dir():
@@ -304,6 +311,7 @@ def _same_option(key, given, recorded) -> bool:
 def _merge(recorded: dict, given: dict, source: str) -> dict:
     """The manifest's options; a given option that is not the default and differs from them is refused."""
     defaults = _defaults()
+    recorded = {**{k: defaults[k] for k in OPTIONS if k != "kernel"}, **recorded}   # older manifests: no seed
     for k in OPTIONS:
         g = given[k]
         if g is None and k == "kernel":

@@ -81,7 +81,9 @@ def test_slip_field_is_flagged():
 @pytest.mark.parametrize("kw, name", [
     (dict(h=-1.0), "h"), (dict(dx_over_h=1.5), "dx_over_h"), (dict(eta2=-0.1), "eta2"),
     (dict(rho0=0.0), "rho0"), (dict(margin=0.5), "margin"), (dict(periodic="yes"), "periodic"),
-    (dict(kernel="nope"), "kernel"), (dict(perturbation=0.1), "perturbation")])
+    (dict(kernel="nope"), "kernel"), (dict(perturbation=-0.1), "perturbation"), (dict(perturbation=1.5), "perturbation"),
+    (dict(perturbation=math.nan), "perturbation"), (dict(seed=-1), "seed"), (dict(seed=1.5), "seed"),
+    (dict(seed=True), "seed")])
 def test_bad_arguments_are_named(kw, name):
     args = dict(kernel="wendland-c2", h=0.1) | kw
     with pytest.raises((InputError, TypeError), match=f"`{name}`"):

@@ -217,7 +217,9 @@ def test_an_operator_that_raises_is_reported_with_its_traceback():
     (dict(fields=()), "fields"), (dict(fields=("linear", "linear")), "fields"), (dict(fields=("bogus",)), "fields"),
     (dict(dx_over_h=0.0), "dx_over_h"), (dict(dx_over_h=2.0), "dx_over_h"), (dict(Uw=math.nan), "Uw"),
     (dict(eta2=-1.0), "eta2"), (dict(rho0=-1.0), "rho0"), (dict(periodic=1), "periodic"),
-    (dict(margin=0.2), "margin"), (dict(perturbation=0.3), "perturbation")])
+    (dict(margin=0.2), "margin"), (dict(perturbation=1.3), "perturbation"), (dict(perturbation=-0.3), "perturbation"),
+    (dict(seed=-2), "seed"), (dict(dx_over_h=(0.5, 0.5)), "dx_over_h"), (dict(dx_over_h=(0.5, 1.5)), "dx_over_h"),
+    (dict(dx_over_h=()), "dx_over_h"), (dict(dx_over_h="0.5"), "dx_over_h")])
 def test_bad_arguments_are_refused_by_name(kw, name):
     args = dict(kernel="wendland-c2") | kw
     with pytest.raises((InputError, TypeError), match=f"`{name}`"):

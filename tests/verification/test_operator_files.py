@@ -87,7 +87,7 @@ def test_export_writes_every_case_of_the_verification(exported):
     assert "in the order of fluid.csv" in m["protocol"] and "one value per line" in m["protocol"]
     assert m["options"] == {"kernel": "wendland-c2", "dx_over_h": 0.5, "h": [0.1, 0.05, 0.025],
                             "fields": ["linear", "quadratic", "sine"], "Uw": 0.0, "eta2": 0.0, "rho0": 1.0,
-                            "periodic": False, "margin": 2.0, "perturbation": 0.0}
+                            "periodic": False, "margin": 2.0, "perturbation": 0.0, "seed": 0}
     for entry in m["cases"]:
         case = operator_case(entry["field"], kernel="wendland-c2", h=entry["h"])
         assert entry["result"] == entry["name"] + ".txt"
@@ -130,7 +130,9 @@ def test_a_periodic_export_records_the_period(tmp_path):
     (dict(eta2=-1.0), "`eta2`"),
     (dict(margin=0.5), "`margin`"),
     (dict(kernel="gauss"), "`kernel`"),
-    (dict(perturbation=0.1), "`perturbation`"),
+    (dict(perturbation=1.1), "`perturbation`"),
+    (dict(seed=-1), "`seed`"),
+    (dict(dx_over_h=(0.5, 0.25)), "`dx_over_h`"),
 ])
 def test_options_are_checked_before_any_file_is_written(tmp_path, kwargs, message):
     out = tmp_path / "cases"
