@@ -69,3 +69,26 @@ def test_adami_2012_gets_its_verdicts_and_shear_defect():
     d = [report.shear_defect("linear", h) for h in KW["h"]]
     print(f"adami shear defect: {d}")
     assert np.ptp(d) < 1e-12 and abs(d[0]) < 0.5                        # self-similar, better than gp-u0m's 1/2
+
+
+@pytest.mark.sph_operator(behaves_like="gp-asm", operator="mvt", perturbation=0.3, **KW)
+def test_asm_ghosts_gate_on_disordered_particles():
+    """The same gate with every fluid particle displaced by up to 0.3 dx/2 (sphverify's perturbed strips)."""
+    return asm
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_my_walls_on_disordered_particles(periodic):
+    # ASM ghosts mirror the fluid wherever it is: still sphverify's gp-asm on the same scattered particles
+    report = verify_operator(asm, perturbation=0.3, periodic=periodic, **KW)
+    print(report)
+    report.assert_behaves_like("gp-asm", operator="mvt")
+    # Morris's wall particles stay on their lattice rows while the fluid moves: no longer Takeda's images
+    uncapped = verify_operator(morris_uncapped, perturbation=0.3, periodic=periodic, **KW)
+    print(uncapped.behaves_like.describe())
+    assert uncapped.fluid.matched and not uncapped.behaves_like.matched
+    assert uncapped.behaves_like.deviations["takeda × mvt"] > 1e-3
+    adami_report = verify_operator(adami, perturbation=0.3, periodic=periodic, **KW)
+    d = [adami_report.shear_defect("linear", h) for h in KW["h"]]
+    print(f"adami on disordered particles: nearest {adami_report.behaves_like.label}; shear defect {d}")
+    assert adami_report.fluid.matched and all(np.isfinite(d))
