@@ -55,6 +55,11 @@ def add_parser(subparsers) -> None:
     e.add_argument("--periodic", action="store_true", help="x-periodic strips instead of open ones")
     e.add_argument("--margin", type=float, default=_DEFAULTS["margin"],
                    help="reach of the strip beyond the probes, in interaction radii (default: %(default)s)")
+    e.add_argument("--perturbation", type=float, default=_DEFAULTS["perturbation"],
+                   help="disorder of the fluid positions, in [0, 1]: displacements uniform in "
+                        "[-eps dx/2, eps dx/2]^2 (default: %(default)s)")
+    e.add_argument("--seed", type=int, default=_DEFAULTS["seed"],
+                   help="seed of the displacements (default: %(default)s)")
     e.add_argument("--out", required=True, metavar="DIR", help="the export directory (empty, or use --force)")
     e.add_argument("--force", action="store_true",
                    help="write into a non-empty DIR, replacing files of the same names")
@@ -92,7 +97,7 @@ def run_export(args) -> int:
     """
     ex = export_cases(args.out, kernel=args.kernel, dx_over_h=args.dx_over_h, h=args.h, fields=args.fields,
                       Uw=args.Uw, eta2=args.eta2, rho0=args.rho0, periodic=args.periodic, margin=args.margin,
-                      force=args.force)
+                      perturbation=args.perturbation, seed=args.seed, force=args.force)
     first = ex.manifest["cases"][0]
     print(f"wrote {len(ex.cases)} cases to {ex.directory} ({MANIFEST}; per case <case>.npz and "
           f"<case>/fluid.csv, wall.csv, probe.csv, scalars.csv; {first['n_fluid']} fluid and "

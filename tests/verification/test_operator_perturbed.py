@@ -229,3 +229,21 @@ def test_a_user_operator_sees_every_dx_over_h_of_the_ladder():
 
     verify_operator(op, kernel="wendland-c2", dx_over_h=(0.5, 0.25), h=(0.1, 0.05), fields=("linear", "sine"))
     assert sorted(seen) == [0.25] * 4 + [0.5] * 4
+
+
+def test_perturbed_cases_round_trip_through_files(tmp_path):
+    from sphverify.verification.operator_files import export_cases
+
+    ex = export_cases(tmp_path, kernel="wendland-c2", h=(0.1, 0.05), fields=("linear", "sine"), perturbation=EPS,
+                      seed=2)
+    assert ex.manifest["options"]["perturbation"] == EPS and ex.manifest["options"]["seed"] == 2
+    for entry in ex.manifest["cases"]:
+        case = operator_case(entry["field"], kernel="wendland-c2", h=entry["h"], perturbation=EPS, seed=2)
+        with np.load(tmp_path / entry["npz"]) as z:
+            np.testing.assert_array_equal(z["fluid_y"], case.fluid.y)
+        np.savetxt(tmp_path / f"{entry['name']}.txt", Scattered("gp-asm", "mvt")(case), fmt="%.17g")
+    rep = verify_operator(results=tmp_path)
+    assert rep.perturbation == EPS and rep.seed == 2
+    assert rep.behaves_like.matched and rep.behaves_like.label == "gp-asm × mvt"
+    with pytest.raises(InputError, match="`seed`"):
+        verify_operator(results=tmp_path, seed=3)          # not the manifest's: refused
