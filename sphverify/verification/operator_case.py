@@ -124,7 +124,8 @@ class OperatorCase:
     fluid, wall : Particles
         Fluid particles and fixed wall particles (see the module docstring).
     probe : ndarray of int64
-        Indices into `fluid` of the column x = 0, sorted by y (read-only).
+        Indices into `fluid` of the column x = 0, sorted by y (read-only); on a perturbed
+        strip the particles of the lattice column i = 0, sorted by their displaced y.
     wall_y : float
         The wall plane, 0.
     period : float or None

@@ -14,7 +14,14 @@ compares what it returns at the probe column with
   deviation from every other (:class:`BehavesLike`);
 - the wall-free rows alone (y >= 2 radius): which fluid operator it is, its eta2, and a
   constant factor c (:class:`FluidOperator`);
-- sphverify's continuous Laplacian of the nearest model.
+- sphverify's continuous Laplacian of the nearest model (with a ladder of dx/h: its
+  convergence at fixed h, :class:`ContinuousConvergence`).
+
+With ``perturbation`` > 0 the strips are disordered (``operator_case``) and the references
+are the same operators on the scattered particles: ``_reference_jit.laplacian_at`` takes
+arbitrary positions (the pair weight and mirror rule of ``solver.scattered``, lattice
+volumes), so fingerprints, verdicts and shear defects read the disordered cases as they read
+the lattice; the lattice equivalences (ffp ≡ gp-u0m, ...) are recomputed on them.
 """
 from __future__ import annotations
 
@@ -487,22 +494,10 @@ class OperatorReport:
         return key
 
     def _h_index(self, h) -> int:
-        h = positive("h", h)
-        for i, hi in enumerate(self.h):
-            if abs(hi - h) <= 1e-12 * hi:
-                return i
-        raise InputError(f"`h` = {h!r} is not on the ladder (within 1e-12 relative); valid: "
-                         f"{', '.join(f'{x:g}' for x in self.h)}")
+        return _ladder_index("h", h, self.h)
 
     def _dx_index(self, dx_over_h) -> int:
-        if dx_over_h is None:
-            return 0
-        r = positive("dx_over_h", dx_over_h)
-        for k, rk in enumerate(self.dx_ladder):
-            if abs(rk - r) <= 1e-12 * rk:
-                return k
-        raise InputError(f"`dx_over_h` = {dx_over_h!r} was not run (within 1e-12 relative); valid: "
-                         f"{', '.join(f'{x:g}' for x in self.dx_ladder)}")
+        return 0 if dx_over_h is None else _ladder_index("dx_over_h", dx_over_h, self.dx_ladder)
 
     def _run(self, field, h, dx_over_h=None) -> _Run:
         return self._runs[(self._field(field), self._h_index(h), self._dx_index(dx_over_h))]
@@ -866,6 +861,16 @@ class OperatorReport:
         from .operator_report import html
 
         return html(self)
+
+
+def _ladder_index(name: str, value, values) -> int:
+    """The index of `value` in `values` (within 1e-12 relative); InputError naming `name` otherwise."""
+    v = positive(name, value)
+    for i, x in enumerate(values):
+        if abs(x - v) <= 1e-12 * x:
+            return i
+    raise InputError(f"`{name}` = {value!r} was not run (within 1e-12 relative); valid: "
+                     f"{', '.join(f'{x:g}' for x in values)}")
 
 
 def _safe_rates(h, ns) -> dict:
