@@ -8,18 +8,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+from importlib import import_module
 
 from ..errors import InputError
-from . import bench, cases, laplacian, reproduce, simulate, stress
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "COMMAND_NAMES"]
 
-#: The sub-command modules, in the order ``sphverify --help`` lists them.
-COMMANDS = (laplacian, reproduce, simulate, bench, stress, cases)
+#: The sub-command names (each a module of this package), in the order ``sphverify --help`` lists them.
+COMMAND_NAMES = ("laplacian", "reproduce", "simulate", "bench", "stress", "cases")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The top-level parser with every sub-command of :data:`COMMANDS` registered.
+def __getattr__(name):
+    # ``COMMANDS``, the sub-command modules: imported on first use, since they import the
+    # library (numba, scipy, matplotlib) and one command needs only its own part of it
+    if name == "COMMANDS":
+        return tuple(import_module(f"{__name__}.{command}") for command in COMMAND_NAMES)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def build_parser(commands=COMMAND_NAMES) -> argparse.ArgumentParser:
+    """The top-level parser with the sub-commands `commands` registered (default: all).
+
+    Parameters
+    ----------
+    commands : sequence of str
+        Names from :data:`COMMAND_NAMES`; only their modules are imported.
 
     Returns
     -------
@@ -30,8 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Verification of SPH viscous terms and no-slip wall models "
                     "against manufactured solutions.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for command in COMMANDS:
-        command.add_parser(sub)
+    for command in commands:
+        import_module(f"{__name__}.{command}").add_parser(sub)
     return parser
 
 
@@ -50,7 +63,10 @@ def main(argv=None) -> int:
         printed as ``sphverify: error: ...``), or what the sub-command returns.
         argparse itself exits with 2 (``SystemExit``) for an unknown option or choice.
     """
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # a command given: register (and import) only its module, the rest of the library stays unloaded
+    asked = argv[:1] if argv[:1] and argv[0] in COMMAND_NAMES else COMMAND_NAMES
+    args = build_parser(asked).parse_args(argv)
     try:
         return args.run(args)
     except InputError as exc:

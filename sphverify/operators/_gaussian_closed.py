@@ -25,13 +25,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import comb, erfc
 
 _SQRT_PI = math.sqrt(math.pi)
 
 
 def _J(a: np.ndarray, kmax: int) -> np.ndarray:
     """J_k(a) for k = 0..kmax, shape (kmax + 1, a.size); upward recurrence (all terms >= 0)."""
+    from scipy.special import erfc    # here, not at the top: importing scipy.special takes ~0.4 s
     J = np.empty((kmax + 1, a.size))
     e = np.exp(-a * a)
     J[0] = 0.5 * _SQRT_PI * erfc(a)
@@ -44,6 +44,7 @@ def _J(a: np.ndarray, kmax: int) -> np.ndarray:
 
 def _T(operator_code: int, y: np.ndarray, h: float, kmax: int) -> np.ndarray:
     """T_k(y) = integral_y^inf t^k A(t) dt for k = 0..kmax."""
+    from scipy.special import erfc    # loaded on first use (as in _J)
     a = y / h
     J = _J(a, kmax + 2)
     k = np.arange(kmax + 1)[:, None]
@@ -61,7 +62,7 @@ def taylor_coefficients(poly: np.ndarray, y: np.ndarray) -> np.ndarray:
     out = np.zeros((n, y.size))
     for k in range(n):
         for j in range(k, n):
-            out[k] += comb(j, k, exact=True) * poly[j] * y ** (j - k)
+            out[k] += math.comb(j, k) * poly[j] * y ** (j - k)
     return out
 
 
@@ -81,5 +82,5 @@ def gaussian_closed(operator_code: int, poly: np.ndarray, wall_poly: np.ndarray,
         acc -= a[k] * P[k]
     for j in range(wall_poly.shape[0]):
         for i in range(j + 1):
-            acc -= wall_poly[j] * comb(j, i, exact=True) * y ** (j - i) * N[i]
+            acc -= wall_poly[j] * math.comb(j, i) * y ** (j - i) * N[i]
     return prefactor * acc

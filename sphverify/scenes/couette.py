@@ -4,7 +4,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import erfc
 
 from .._validate import magnitude, scale
 from ..fields import Couette
@@ -83,6 +82,7 @@ class CouetteScene(Scene):
         return self.U_top * (eta + s)
 
     def _erfc(self, eta, tau, tol):
+        from scipy.special import erfc    # here, not at the top: importing scipy.special takes ~0.4 s
         root = 2.0 * math.sqrt(tau)
         k_max = int(math.ceil(0.5 * root * (math.sqrt(max(-math.log(tol), 1.0)) + 1.0))) + 2
         out = np.zeros_like(eta)

@@ -4,7 +4,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import erfc
 
 from .._validate import scale
 from ..fields import Poiseuille
@@ -31,6 +30,7 @@ def i2erfc4(x):
         Shape ``np.shape(x)``.
     """
     x = np.asarray(x, dtype=float)
+    from scipy.special import erfc    # here, not at the top: importing scipy.special takes ~0.4 s
     return (1.0 + 2.0 * x * x) * erfc(x) - 2.0 / math.sqrt(math.pi) * x * np.exp(-x * x)
 
 
@@ -50,6 +50,7 @@ def ierfc4(x):
         Shape ``np.shape(x)``.
     """
     x = np.asarray(x, dtype=float)
+    from scipy.special import erfc    # loaded on first use (as in i2erfc4)
     return 4.0 * (np.exp(-x * x) / math.sqrt(math.pi) - x * erfc(x))
 
 
