@@ -7,7 +7,8 @@ Compile cache
 -------------
 ``njit`` is ``numba.njit`` plus numba's on-disk cache, kept in a directory of its own keyed by
 sphverify's version and a hash of *all* of the package's sources (every ``.py`` file under the
-package) and of the numba and numpy versions::
+package), of the numba and numpy versions and of numba's code-generation settings
+(``NUMBA_OPT``, ``NUMBA_BOUNDSCHECK``, ``NUMBA_DEBUGINFO``)::
 
     $SPHVERIFY_CACHE_DIR/<version>-<hash>/            (if SPHVERIFY_CACHE_DIR is set)
     $XDG_CACHE_HOME/sphverify/<version>-<hash>/       (else; ~/.cache when XDG_CACHE_HOME is unset)
@@ -127,15 +128,19 @@ def clear_cache() -> list[Path]:
 
 
 # ------------------------------------------------------------------ the key
+_CODEGEN_SETTINGS = ("OPT", "BOUNDSCHECK", "DEBUGINFO_DEFAULT", "FULL_TRACEBACKS")
 _MARK = "sphverify-jit-cache"     # a file in every keyed directory: what clear/prune may delete
 
 
 @lru_cache(maxsize=None)
 def _key() -> str:
-    """``<version>-<hash>``: sphverify's version, a hash of its sources and of numba's and numpy's versions."""
+    """``<version>-<hash>``: sphverify's version, a hash of its sources, numba's and numpy's versions
+    and numba's code-generation settings (``NUMBA_OPT``, ``NUMBA_BOUNDSCHECK``, ...)."""
     from . import __version__
 
-    digest = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__}\n".encode())
+    # numba's settings that change the machine code it makes (its cache ignores them)
+    settings = {name: getattr(numba.config, name, None) for name in _CODEGEN_SETTINGS}
+    digest = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__} {settings}\n".encode())
     for path in sorted(_PACKAGE.rglob("*.py")):
         digest.update(path.relative_to(_PACKAGE).as_posix().encode() + b"\0")
         digest.update(path.read_bytes() + b"\0")
