@@ -40,10 +40,11 @@ Differences from numba's stock cache (a subclass of its ``Cache``, see ``_Packag
   but never make an entry point at the other's code. numba writes every file atomically
   (a temporary file and ``os.replace``).
 
-Keyed directories of other versions or sources are left in place; one that has not been used
-(its modification time, refreshed once per process that uses the cache) for
-:data:`PRUNE_AFTER_DAYS` days is removed when a process creates a new keyed directory.
-``clear_cache()`` removes them all.
+Keyed directories of other versions or sources are left in place (checkouts of different
+sources can share the root), within limits: a process that creates a new keyed directory removes
+the others unused (their modification time, refreshed once by every process that uses one) for
+:data:`PRUNE_AFTER_DAYS` days, and those unused for a day beyond the :data:`KEEP` most recently
+used. ``clear_cache()`` removes them all.
 """
 from __future__ import annotations
 
@@ -59,10 +60,12 @@ import numba
 import numpy as np
 from numba.core import caching, dispatcher as _dispatcher, serialize, sigutils, types
 
-__all__ = ["njit", "cache_dir", "cache_root", "clear_cache", "PRUNE_AFTER_DAYS"]
+__all__ = ["njit", "cache_dir", "cache_root", "clear_cache", "PRUNE_AFTER_DAYS", "KEEP"]
 
-#: Unused keyed cache directories older than this are removed when a new one is created.
+#: When a process creates a keyed directory, it removes the others unused for this many days,
+#: and those unused for a day that are not among the KEEP most recently used (with the new one).
 PRUNE_AFTER_DAYS = 30
+KEEP = 8
 
 _PACKAGE = Path(__file__).resolve().parent
 _OFF = {"0", "off", "no", "false"}
@@ -76,7 +79,7 @@ def njit(*args, **options):
 
     Returns
     -------
-    _dispatcher.Dispatcher or callable
+    numba.core.dispatcher.Dispatcher or callable
         The dispatcher, or a decorator that makes one.
     """
     if "cache" in options:
@@ -171,14 +174,20 @@ def _ready_dir() -> Path | None:
 
 
 def _prune(keep: Path) -> None:
-    """Remove keyed siblings of `keep` unused for PRUNE_AFTER_DAYS days."""
-    cutoff = time.time() - PRUNE_AFTER_DAYS * 86400.0
+    """Remove the keyed siblings of `keep` that :data:`PRUNE_AFTER_DAYS` and :data:`KEEP` allow."""
+    now = time.time()
+    used = []
     for p in keep.parent.glob("*-*"):
         try:
-            if p != keep and (p / _MARK).exists() and p.stat().st_mtime < cutoff:
-                shutil.rmtree(p, ignore_errors=True)
+            if p != keep and (p / _MARK).exists():
+                used.append((p.stat().st_mtime, p))
         except OSError:
             pass
+    used.sort(reverse=True)                       # most recently used first
+    for rank, (mtime, p) in enumerate(used, start=1):
+        idle_days = (now - mtime) / 86400.0
+        if idle_days > PRUNE_AFTER_DAYS or (rank >= KEEP and idle_days > 1.0):
+            shutil.rmtree(p, ignore_errors=True)
 
 
 # ---------------------------------------------------------- numba's machinery
@@ -263,14 +272,10 @@ class _PackageCache(caching.FunctionCache):
     _impl_class = _Impl
 
     def __init__(self, py_func):
-        self._name = repr(py_func)
-        self._py_func = py_func
-        self._impl = self._impl_class(py_func)
-        self._cache_path = self._impl.locator.get_cache_path()
+        super().__init__(py_func)
         self._cache_file = _IndexFile(cache_path=self._cache_path,
                                       filename_base=self._impl.filename_base,
                                       source_stamp=self._impl.locator.get_source_stamp())
-        self.enable()
 
     def load_overload(self, sig, target_context):
         try:
