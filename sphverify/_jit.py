@@ -102,8 +102,13 @@ def njit(*args, **options):
 
 
 def cache_root() -> Path:
-    """The directory that holds the keyed cache directories (``$SPHVERIFY_CACHE_DIR`` or the
-    user cache directory's ``sphverify``), whether or not it exists."""
+    """The directory that holds the keyed cache directories, whether or not it exists.
+
+    Returns
+    -------
+    pathlib.Path
+        ``$SPHVERIFY_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/sphverify`` (``~/.cache/sphverify``).
+    """
     explicit = os.environ.get("SPHVERIFY_CACHE_DIR")
     if explicit:
         return Path(explicit).expanduser()
@@ -112,16 +117,27 @@ def cache_root() -> Path:
 
 
 def cache_dir() -> Path | None:
-    """This installation's keyed cache directory, or None when the cache is off."""
+    """This installation's keyed cache directory.
+
+    Returns
+    -------
+    pathlib.Path or None
+        ``cache_root() / "<version>-<hash>"``; None when ``SPHVERIFY_CACHE`` switches the cache off.
+    """
     if os.environ.get("SPHVERIFY_CACHE", "1").strip().lower() in _OFF:
         return None
     return cache_root() / _key()
 
 
 def clear_cache() -> list[Path]:
-    """Remove every keyed directory under :func:`cache_root` (all versions); the removed paths.
+    """Remove every keyed directory under :func:`cache_root` (all versions and sources).
 
     Processes running meanwhile keep their loaded code and write again on their next compile.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The removed directories (only those with sphverify's mark file: nothing else is touched).
     """
     root = cache_root()
     removed = [p for p in sorted(root.glob("*-*")) if p.is_dir() and (p / _MARK).exists()]
