@@ -35,7 +35,7 @@ def line_weight(operator_code, eta, h):
 
 
 @njit(error_model="numpy")
-def _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, lo, hi, xr, wr, wall_side):
+def _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, ext, lo, hi, xr, wr, wall_side):
     """Integral over eta in [lo, hi], split into pieces of width <= h."""
     if hi <= lo:
         return 0.0
@@ -48,7 +48,7 @@ def _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, lo, h
             eta = a + 0.5 * width * (xr[i] + 1.0)
             yp = y + eta
             if wall_side:
-                dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
+                dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m, ext)
             else:
                 dev = fj.difference(poly, amp, wav, phase, y, yp)
             acc += 0.5 * width * wr[i] * dev * line_weight(operator_code, eta, h)
@@ -68,12 +68,19 @@ def line_profile(ys, h, cut_q, operator_code, walls, field, nodes, out):
     cut = cut_q * h
     for j in range(ys.size):
         y = ys[j]
-        m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if wall_code == wj.TAKEDA else 0.0
-        acc = _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
+        m = wj.point_term(wall_code, poly, amp, wav, phase, y, Uw)
+        ext = wj.at_height(walls.ext, y)
+        acc = _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, ext,
                        max(-y, -cut), 0.0, xr, wr, False)
-        acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
+        acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, ext,
                         0.0, cut, xr, wr, False)
         if y < cut:
-            acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m,
-                            -cut, -y, xr, wr, True)
+            lines = wj.extension_lines(wall_code, ext, y, cut)
+            lo = -cut
+            for i in range(lines.size):     # split where the extension is not smooth (eta = -y - depth)
+                acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, ext,
+                                lo, -y - lines[i], xr, wr, True)
+                lo = -y - lines[i]
+            acc += _segment(operator_code, wall_code, poly, amp, wav, phase, y, h, Uw, m, ext,
+                            lo, -y, xr, wr, True)
         out[j] = oj.prefactor(operator_code, 2) * acc

@@ -44,7 +44,7 @@ def graded_edges(a, T, breaks, unit):
 
 
 @njit(error_model="numpy")
-def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, lo, hi, xa, wa, wall_side):
+def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, lo, hi, xa, wa, wall_side):
     half = 0.5 * (hi - lo)
     if half <= 0.0:
         return 0.0
@@ -55,11 +55,26 @@ def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, lo, hi, x
         yp = y + s * math.sin(th)
         if wall_side:
             # a node may round to yp >= 0 on an arc that ends at the wall
-            dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m)
+            dev = wj.deficit(wall_code, poly, amp, wav, phase, y, min(yp, 0.0), Uw, m, ext)
         else:
             dev = fj.difference(poly, amp, wav, phase, y, yp)
         acc += wa[k] * dev * oj.direction_weight(operator_code, math.cos(th))
     return acc * half
+
+
+@njit(error_model="numpy")
+def _wall_arcs(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, th0, lines, xa, wa):
+    """The wall-side arc [-pi/2, -th0] at radius s, split where it crosses the lines y' = -lines[i]."""
+    hp = 0.5 * math.pi
+    lo = -hp
+    acc = 0.0
+    for i in range(lines.size):      # deepest first: their crossings are nearest -pi/2
+        a = y + lines[i]
+        if a < s:
+            th = -math.atan2(a, math.sqrt((s - a) * (s + a)))
+            acc += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, lo, th, xa, wa, True)
+            lo = th
+    return acc + _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, lo, -th0, xa, wa, True)
 
 
 @njit(error_model="numpy")
@@ -75,7 +90,8 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
     poly, amp, wav, phase = field.poly, field.amp, field.wav, field.phase
     xr, wr = radial
     xa, wa = angular
-    m = wj.takeda_slope(poly, amp, wav, phase, y, Uw) if wall_code == wj.TAKEDA else 0.0
+    m = wj.point_term(wall_code, poly, amp, wav, phase, y, Uw)
+    ext = wj.at_height(walls.ext, y)
     R = radius_q * h
     hp = 0.5 * math.pi
     total = 0.0
@@ -89,7 +105,7 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
         if b > a:
             for i in range(xr.size):
                 s = a + 0.5 * (b - a) * (xr[i] + 1.0)
-                phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
+                phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext,
                            -hp, hp, xa, wa, False)
                 total += 0.5 * (b - a) * wr[i] * s * shape_derivative_over_q(kernel_code, s / h) * phi
             a = b
@@ -97,7 +113,11 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
         return total
     # annulus y < s < R in t = sqrt(s^2 - y^2)
     T = math.sqrt(R * R - y * y)
-    e = graded_edges(y, T, breaks_q, h)
+    lines = wj.extension_lines(wall_code, ext, y, R)
+    if lines.size == 0:
+        e = graded_edges(y, T, breaks_q, h)
+    else:           # the t where the lines y' = -lines[i] first meet the circles
+        e = graded_edges(y, T, np.concatenate((breaks_q, (y + lines) / h)), h)
     a = 0.0
     for ie in range(e.size):
         b = e[ie]
@@ -106,9 +126,13 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
                 t = a + 0.5 * (b - a) * (xr[i] + 1.0)
                 s = math.sqrt(y * y + t * t)
                 th0 = math.atan2(y, t)
-                phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
-                           -hp, -th0, xa, wa, True)
-                phi += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
+                if lines.size == 0:
+                    phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext,
+                               -hp, -th0, xa, wa, True)
+                else:
+                    phi = _wall_arcs(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, th0,
+                                     lines, xa, wa)
+                phi += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext,
                             -th0, hp, xa, wa, False)
                 # s ds = t dt
                 total += 0.5 * (b - a) * wr[i] * t * shape_derivative_over_q(kernel_code, s / h) * phi

@@ -14,8 +14,9 @@ __all__ = ["KernelQuadrature", "WallModel", "kernel_quadrature", "wall_model"]
 #: (``Kernel.quadrature_radius``, ``Kernel.quadrature_breaks``).
 KernelQuadrature = namedtuple("KernelQuadrature", ["kernel_code", "radius_q", "breaks_q"])
 
-#: A wall model as the integrands need it: its private ``wall_code`` and the wall velocity ``Uw``.
-WallModel = namedtuple("WallModel", ["wall_code", "Uw"])
+#: A wall model as the integrands need it: its private ``wall_code``, the wall velocity ``Uw`` and its
+#: ``walls._jit.WallExtension`` ``ext`` (Morris's beta_max; the pre-pass table of Adami and Marrone).
+WallModel = namedtuple("WallModel", ["wall_code", "Uw", "ext"])
 
 
 def kernel_quadrature(kernel) -> KernelQuadrature:
@@ -24,6 +25,10 @@ def kernel_quadrature(kernel) -> KernelQuadrature:
                             np.asarray(kernel.quadrature_breaks, dtype=float))
 
 
-def wall_model(wall, Uw) -> WallModel:
-    """The :data:`WallModel` of a resolved `wall` (``Wall``) with wall velocity `Uw` (float)."""
-    return WallModel(int(wall.code), float(Uw))
+def wall_model(wall, Uw, ext=None) -> WallModel:
+    """The :data:`WallModel` of a resolved `wall` (``Wall``) with wall velocity `Uw` (float).
+
+    `ext` is its ``WallExtension`` (``wall_tables.wall_extension``); default the plain record,
+    which is all a wall without a pre-pass needs.
+    """
+    return WallModel(int(wall.code), float(Uw), wall.plain_extension() if ext is None else ext)

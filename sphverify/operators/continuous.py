@@ -9,13 +9,14 @@ from .._validate import SCALE_RANGE, check_finite_result, choice, finite, nonneg
 from ..errors import InputError
 from ..fields import FIELDS, Polynomial
 from ..kernels import KERNELS, Gaussian
-from ..walls import WALLS
+from ..walls import WALLS, Wall
 from . import OPERATORS
 from ._gaussian_closed import gaussian_closed
 from ._gaussian_line_jit import line_profile
 from ._polar_jit import polar_profile
 from ._quadrature import gauss_legendre, raise_order, tolerance
 from ._records import kernel_quadrature, wall_model
+from .wall_tables import wall_extension
 
 __all__ = ["laplacian", "METHODS"]
 
@@ -45,20 +46,20 @@ def _gaussian_cut(tol: float) -> float:
     return min(9.0, math.sqrt(math.log(1.0 / tol)) + 2.0)
 
 
-def _line(field, wall, op, h, y, Uw, order, tol):
+def _line(field, wall, op, h, y, Uw, order, tol, ext=None):
     out = np.empty(y.size)
     xr, wr = gauss_legendre(order)
-    line_profile(y, h, _gaussian_cut(tol), op.code, wall_model(wall, Uw), field.parts, (xr, wr), out)
+    line_profile(y, h, _gaussian_cut(tol), op.code, wall_model(wall, Uw, ext), field.parts, (xr, wr), out)
     return out
 
 
-def _polar(field, wall, op, kern, h, y, Uw, order, tol):
+def _polar(field, wall, op, kern, h, y, Uw, order, tol, ext=None):
     out = np.empty(y.size)
     xr, wr = gauss_legendre(order)
     xa, wa = gauss_legendre(max(order, int(round(1.5 * order))))
     # factor 2: the integrand is even in x', so only theta in [-pi/2, pi/2] is integrated
     scale = 2.0 * op.prefactor(2) * kern.norm(2) / h**4
-    polar_profile(y, h, kernel_quadrature(kern), op.code, wall_model(wall, Uw), field.parts, (xr, wr), (xa, wa),
+    polar_profile(y, h, kernel_quadrature(kern), op.code, wall_model(wall, Uw, ext), field.parts, (xr, wr), (xa, wa),
                   scale, out)
     return out
 
@@ -205,20 +206,23 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     field, wall, op, kern, h, Uw, ya, tol = _inputs(field, wall, operator, kernel, h, y, Uw, method, tol, order)
     wall.check(field, ya, Uw)
     flat = np.ascontiguousarray(ya.ravel())
-    has_closed = isinstance(kern, Gaussian) and field.is_polynomial
+    has_closed = (isinstance(kern, Gaussian) and field.is_polynomial
+                  and type(wall).extension_polynomial is not Wall.extension_polynomial)
     if method == "closed" and not has_closed:
-        raise InputError("`method` 'closed' exists only for kernel 'gaussian' and polynomial "
-                         f"fields; got kernel {kern.id!r}, field {field!r}")
+        raise InputError("`method` 'closed' exists only for kernel 'gaussian', polynomial fields and walls "
+                         f"with a polynomial extension; got kernel {kern.id!r}, field {field!r}, wall {wall.id!r}")
     if flat.size == 0:   # nothing to evaluate (the quadrature's scale is a max over y)
         return np.empty(ya.shape)
     on_line = isinstance(kern, Gaussian) and method != "polar"
     if flat.size and not (method == "closed" or (method == "auto" and has_closed)):
         _check_resolvable(h, flat)
 
+    ext = wall_extension(wall, field, kern, h) if wall.needs_table else None
+
     def gauss(n):
         if on_line:
-            return _line(field, wall, op, h, flat, Uw, n, tol)
-        return _polar(field, wall, op, kern, h, flat, Uw, n, tol)
+            return _line(field, wall, op, h, flat, Uw, n, tol, ext)
+        return _polar(field, wall, op, kern, h, flat, Uw, n, tol, ext)
 
     if method == "closed" or (method == "auto" and has_closed):
         out = _closed(field, wall, op, h, flat, Uw)
