@@ -9,7 +9,8 @@ compares what it returns at the probe column with
 - the exact Laplacian f''(y): verdicts of the first-row error as h -> 0, layer norms
   and their rates, the shear defect of the linear field;
 - sphverify's own discrete operators on the same particles (:class:`ReferenceOperator`:
-  every built-in wall ``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda`` and the wall-free
+  every built-in wall ``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda``, ``adami``, ``morris``,
+  ``marrone`` and the wall-free
   ``truncated`` sum, with ``mvt`` and ``mcgvt``): the nearest one, its deviation and the
   deviation from every other (:class:`BehavesLike`);
 - the wall-free rows alone (y >= 2 radius): which fluid operator it is, its eta2, and a
@@ -29,7 +30,8 @@ from ..errors import InputError
 from ..fields import FIELDS, Field
 from ..operators import OPERATORS, laplacian
 from ..solver._viscous_jit import EDGE_RTOL
-from ..walls import WALLS, is_discrete
+from ..walls import WALLS, has_particles
+from ..walls._prepass_jit import seen_values
 from ._inputs import ladder
 from ._reference_jit import TRUNCATED, laplacian_at
 from .norms import ErrorNorms, norm_orders
@@ -41,7 +43,7 @@ __all__ = ["verify_operator", "OperatorReport", "BehavesLike", "FluidOperator", 
            "REFERENCE_OPERATORS", "MODELS", "MATCH_TOL", "ROUNDOFF"]
 
 #: The wall signatures a user's operator is compared with ("truncated": no wall source at all).
-REFERENCE_WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda", "truncated")
+REFERENCE_WALLS = ("gp-asm", "gp-u0m", "ffp", "takeda", "adami", "morris", "marrone", "truncated")
 #: The fluid operators it is compared with.
 REFERENCE_OPERATORS = ("mvt", "mcgvt")
 #: Largest scaled deviation at which two operators count as the same (round-off of the sums).
@@ -83,12 +85,18 @@ def _check_model(wall, operator) -> tuple:
 
 
 # ----------------------------------------------------------------------------- references
-def _wall_code(wall: str) -> int:
-    return TRUNCATED if wall == "truncated" else WALLS.resolve(wall, "wall", where=is_discrete).code
+def _wall_model(wall: str):
+    """(code, param, needs_table) of a reference wall (``truncated``: no wall source)."""
+    if wall == "truncated":
+        return TRUNCATED, 0.0, False
+    w = WALLS.resolve(wall, "wall", where=has_particles)
+    return w.code, float(w.param), w.needs_table
 
 
-#: The source sets: mirror images of the fluid (gp-asm, gp-u0m, takeda), the fixed wall particles (ffp), none.
-_SOURCE_SET = {"gp-asm": "mirror", "gp-u0m": "mirror", "takeda": "mirror", "ffp": "wall", "truncated": "none"}
+#: The source sets: mirror images of the fluid (gp-asm, gp-u0m, takeda), the fixed wall particles (ffp, adami,
+#: morris, marrone), none.
+_SOURCE_SET = {"gp-asm": "mirror", "gp-u0m": "mirror", "takeda": "mirror", "ffp": "wall", "adami": "wall",
+               "morris": "wall", "marrone": "wall", "truncated": "none"}
 
 
 class _Sources:
@@ -114,6 +122,24 @@ class _Sources:
             self._sets[key] = tuple(np.ascontiguousarray(c[order]) for c in cols)
         return self._sets[key]
 
+    def seen(self, wall: str, code: int, edges: bool):
+        """The wall-particle sources of `wall` (Adami, Marrone) carrying their seen values (the lattice pre-pass)."""
+        key = ("seen", wall, edges)
+        if key not in self._sets:
+            case = self.case
+            sx, sy, su, sd, sv, kind = self.get("wall")
+            fl, wl = kind == 0, kind == 1
+            radius = case.radius
+            r2 = radius * radius * (1.0 + EDGE_RTOL if edges else 1.0 - EDGE_RTOL)
+            out = np.empty(int(wl.sum()))
+            seen_values(code, sx[wl], sy[wl], sx[fl], sy[fl], su[fl], sv[fl], case.kernel.code, case.h,
+                        case.kernel.norm(2) / case.h**2, r2, radius,
+                        0.0 if case.period is None else float(case.period), 0.0, out)
+            su = su.copy()
+            su[wl] = out
+            self._sets[key] = (sx, sy, su, sd, sv, kind)
+        return self._sets[key]
+
 
 def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targets: np.ndarray, *,
                eta2: float | None = None, edges: bool = False, wall_y: float = 0.0) -> np.ndarray:
@@ -125,8 +151,10 @@ def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targ
     r2_cut = radius * radius * (1.0 + EDGE_RTOL) if edges else r2_open
     out = np.empty(targets.size)
     f = case.fluid
-    laplacian_at(f.x[targets], f.y[targets], f.u[targets], *src.get(_SOURCE_SET[wall], wall_y),
-                 0.0 if case.period is None else float(case.period), _wall_code(wall),
+    code, param, table = _wall_model(wall)
+    sources = src.seen(wall, code, edges) if table else src.get(_SOURCE_SET[wall], wall_y)
+    laplacian_at(f.x[targets], f.y[targets], f.u[targets], *sources,
+                 0.0 if case.period is None else float(case.period), code, param,
                  case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
                  r2_cut, r2_open, radius, case.Uw, wall_y, out)
     return out
@@ -365,6 +393,12 @@ FLOW_MEANING = {
               "h = 0.1, 0.05, 0.025), 18-41 times gp-asm's",
     "ffp": "equal to gp-u0m on an unsheared lattice (within 1.25e-4 of max|L| once sheared): half the wall shear is "
            "lost, Couette loses energy at a rate -3ν/B² independent of h, Poiseuille converges at order 1 only",
+    "adami": "no flow results yet: the time-stepping solvers do not have this wall (its lattice and continuous "
+             "Laplacians are sphverify's)",
+    "morris": "no flow results yet: the time-stepping solvers do not have this wall (its lattice and continuous "
+              "Laplacians are sphverify's)",
+    "marrone": "exact on linear fields at the continuous level (the MLS value reproduces them); no flow results yet: "
+               "the time-stepping solvers do not have this wall",
     "truncated": "no wall term at all: the near-wall particles see a one-sided support and no wall shear is "
                  "transmitted by wall sources (not a wall model; sphverify has no flow results for it)",
 }

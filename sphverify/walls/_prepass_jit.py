@@ -1,0 +1,62 @@
+"""Compiled discrete pre-pass of the Adami and Marrone walls: each wall particle's seen value from the fluid.
+
+For every wall particle w (at depth d below the wall plane) the lattice sums over the fluid
+particles f within the interaction radius of
+
+- Adami: the wall particle itself, :math:`\\sum_f u_f W_{wf}` and :math:`\\sum_f W_{wf}` (no
+  volumes, as PySPH's ``SetWallVelocity``);
+- Marrone: its mirror point (x_w, 2 y_wall - y_w), the MLS moments :math:`\\sum_f V_f W p p^T`
+  and :math:`\\sum_f V_f W p\\, u_f`, p = (1, (x_f - x_m)/h, (y_f - y_m)/h);
+
+become the seen value through the one formula ``walls._jit.seen_of_moments``; the mirror rule
+then gives the wall particle 2 U_w - u~. A pair counts when its squared distance is below
+``r2_cut`` (the edge rule of the viscous sums).
+"""
+import math
+
+import numpy as np
+from .._jit import njit
+from ..kernels._jit import shape
+from . import _jit as wj
+
+
+@njit(error_model="numpy")
+def seen_values(wall_code, wx, wy, fx, fy, fu, fv, kernel_code, h, wscale, r2_cut, radius, period, wall_y, out):
+    """out[k] = the seen value u~ of wall particle k (``wx``, ``wy``) from the fluid (``fx``, ``fy``, ``fu``, ``fv``).
+
+    The fluid comes sorted by y; `wscale` = sigma_2 / h^2 (W = wscale w(r/h)); `period` > 0 wraps x
+    (minimum image). `wall_code` is ``walls._jit.ADAMI`` or ``MARRONE``.
+    """
+    window = radius * (1.0 + 1e-9)
+    for k in range(wx.size):
+        xm = wx[k]
+        ym = wy[k] if wall_code == wj.ADAMI else 2.0 * wall_y - wy[k]
+        lo = np.searchsorted(fy, ym - window)
+        hi = np.searchsorted(fy, ym + window, side="right")
+        num = den = 0.0
+        m00 = m01 = m02 = m11 = m12 = m22 = b0 = b1 = b2 = 0.0
+        for f in range(lo, hi):
+            dxp = fx[f] - xm
+            if period > 0.0:
+                dxp -= period * math.floor(dxp / period + 0.5)
+            dyp = fy[f] - ym
+            r2 = dxp * dxp + dyp * dyp
+            if r2 < r2_cut:
+                W = wscale * shape(kernel_code, math.sqrt(r2) / h)
+                if wall_code == wj.ADAMI:
+                    num += fu[f] * W
+                    den += W
+                else:
+                    g = fv[f] * W
+                    px = dxp / h
+                    py = dyp / h
+                    m00 += g
+                    m01 += g * px
+                    m02 += g * py
+                    m11 += g * px * px
+                    m12 += g * px * py
+                    m22 += g * py * py
+                    b0 += g * fu[f]
+                    b1 += g * px * fu[f]
+                    b2 += g * py * fu[f]
+        out[k] = wj.seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2)
