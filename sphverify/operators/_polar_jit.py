@@ -122,8 +122,20 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
     for ie in range(e.size):
         b = e[ie]
         if b > a:
+            # just beyond the t where a line first meets the circles its arc grows like sqrt(t - a):
+            # t = a + (b - a) u^2 there
+            root = False
+            for il in range(lines.size):
+                tl = math.sqrt(lines[il] * (2.0 * y + lines[il]))
+                root = root or abs(a - tl) <= 1e-12 * T
             for i in range(xr.size):
-                t = a + 0.5 * (b - a) * (xr[i] + 1.0)
+                if root:
+                    u = 0.5 * (xr[i] + 1.0)
+                    t = a + (b - a) * u * u
+                    wt = (b - a) * wr[i] * u
+                else:
+                    t = a + 0.5 * (b - a) * (xr[i] + 1.0)
+                    wt = 0.5 * (b - a) * wr[i]
                 s = math.sqrt(y * y + t * t)
                 th0 = math.atan2(y, t)
                 if lines.size == 0:
@@ -135,7 +147,7 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
                 phi += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext,
                             -th0, hp, xa, wa, False)
                 # s ds = t dt
-                total += 0.5 * (b - a) * wr[i] * t * shape_derivative_over_q(kernel_code, s / h) * phi
+                total += wt * t * shape_derivative_over_q(kernel_code, s / h) * phi
             a = b
     return total
 

@@ -104,4 +104,4 @@ def seen_table(wall_code, edges, nodes, h, kernel, field, radial, angular, out):
             m = half_plane_moments(c, h, kernel, field, radial, angular)
             # Shepard: b0 / m0; MLS: the moment matrix of (1, p_x, p) with its vanishing x-entries
             out[p, j] = wj.seen_of_moments(wall_code, m[3], m[0], m[0], 0.0, m[1], m[5], 0.0, m[2],
-                                           m[3], 0.0, m[4])
+                                           m[3], 0.0, m[4], 0.0)

@@ -79,8 +79,8 @@ def morris_factor(beta_max, d, da):
 
 @njit(error_model="numpy")
 def shepard(num, den, floor):
-    """Shepard average num / den of a wall point's fluid sums, 0 where den < floor (PySPH's rule)."""
-    return num / den if den >= floor else 0.0
+    """Shepard average num / den of a wall point's fluid sums, 0 where den is 0 or below `floor` (PySPH's rule)."""
+    return num / den if (den > 0.0 and den >= floor) else 0.0
 
 
 @njit(error_model="numpy")
@@ -106,10 +106,14 @@ def mls_linear(m00, m01, m02, m11, m12, m22, b0, b1, b2, det_min):
 
 
 @njit(error_model="numpy")
-def seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2):
-    """The seen value of an Adami (Shepard of ``num``/``den``) or Marrone (MLS) wall point from its sums."""
+def seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2, floor):
+    """The seen value of an Adami (Shepard of ``num``/``den``) or Marrone (MLS) wall point from its sums.
+
+    `floor` is the Shepard floor: :data:`SHEPARD_FLOOR` on the particles (sums of W, as PySPH),
+    0 at the continuous level (no lattice, the ratio of integrals wherever the support reaches).
+    """
     if wall_code == ADAMI:
-        return shepard(num, den, SHEPARD_FLOOR)
+        return shepard(num, den, floor)
     return mls_linear(m00, m01, m02, m11, m12, m22, b0, b1, b2, MLS_DET_MIN)
 
 
@@ -201,8 +205,8 @@ def morris_factor(beta_max, d, da):
 
 @njit(error_model="numpy")
 def shepard(num, den, floor):
-    """Shepard average num / den of a wall point's fluid sums, 0 where den < floor (PySPH's rule)."""
-    return num / den if den >= floor else 0.0
+    """Shepard average num / den of a wall point's fluid sums, 0 where den is 0 or below `floor` (PySPH's rule)."""
+    return num / den if (den > 0.0 and den >= floor) else 0.0
 
 
 @njit(error_model="numpy")
@@ -228,10 +232,14 @@ def mls_linear(m00, m01, m02, m11, m12, m22, b0, b1, b2, det_min):
 
 
 @njit(error_model="numpy")
-def seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2):
-    """The seen value of an Adami (Shepard of ``num``/``den``) or Marrone (MLS) wall point from its sums."""
+def seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2, floor):
+    """The seen value of an Adami (Shepard of ``num``/``den``) or Marrone (MLS) wall point from its sums.
+
+    `floor` is the Shepard floor: :data:`SHEPARD_FLOOR` on the particles (sums of W, as PySPH),
+    0 at the continuous level (no lattice, the ratio of integrals wherever the support reaches).
+    """
     if wall_code == ADAMI:
-        return shepard(num, den, SHEPARD_FLOOR)
+        return shepard(num, den, floor)
     return mls_linear(m00, m01, m02, m11, m12, m22, b0, b1, b2, MLS_DET_MIN)
 
 

@@ -59,4 +59,5 @@ def seen_values(wall_code, wx, wy, fx, fy, fu, fv, kernel_code, h, wscale, r2_cu
                     b0 += g * fu[f]
                     b1 += g * px * fu[f]
                     b2 += g * py * fu[f]
-        out[k] = wj.seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2)
+        out[k] = wj.seen_of_moments(wall_code, num, den, m00, m01, m02, m11, m12, m22, b0, b1, b2,
+                                     wj.SHEPARD_FLOOR)
