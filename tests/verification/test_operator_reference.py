@@ -12,6 +12,11 @@ a pair counting only when r < radius, decided from the integer lattice offsets
 - gp-asm / gp-u0m / takeda: the mirror (x_b, -y_b) of every fluid particle b, carrying
   2 Uw - u_b / Uw / Uw - (y_b / y_a)(u_a - Uw);
 - ffp: the case's wall particles, carrying Uw;
+- adami: the case's wall particles w, carrying 2 Uw - sum_f u_f W_wf / sum_f W_wf;
+- marrone: the case's wall particles, carrying 2 Uw - (the linear MLS fit, weights V_f W,
+  of the fluid about the mirror point (x_w, -y_w), solved with numpy.linalg);
+- morris: the case's wall particles at depth d_B, seen from a with
+  Uw - min(beta_max - 1, d_B / y_a)(u_a - Uw), beta_max = 1.5;
 - truncated: none.
 """
 import math
@@ -32,12 +37,55 @@ def _shape(kernel):
     raise ValueError(kernel)
 
 
+def _w(kernel, q):
+    """w(q) written out here (see :func:`_shape`)."""
+    if kernel == "wendland-c2":
+        return (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0)
+    return np.exp(-q * q)
+
+
+def _wall_values(case, kernel, wall, R2):
+    """The velocity every wall particle carries (Adami, Marrone), by a double loop over wall and fluid."""
+    sigma = _shape(kernel)[0]
+    h, dx, Uw = case.h, case.dx, case.Uw
+    fx, fy, fu, V = case.fluid.x, case.fluid.y, case.fluid.u, case.fluid.volume
+    w = case.wall
+    out = np.empty(w.x.size)
+    for k in range(w.x.size):
+        xm, ym = w.x[k], (w.y[k] if wall == "adami" else -w.y[k])
+        num = den = 0.0
+        M = np.zeros((3, 3))
+        b = np.zeros(3)
+        for f in range(fx.size):
+            ddx = fx[f] - xm
+            if case.period is not None:
+                ddx = ddx - case.period * round(ddx / case.period)
+            n = round(ddx / dx) ** 2 + round((fy[f] - ym) / dx) ** 2
+            if n >= R2:
+                continue
+            W = sigma / h**2 * _w(kernel, math.sqrt(n) * dx / h)
+            if wall == "adami":
+                num += fu[f] * W
+                den += W
+            else:
+                p = np.array([1.0, ddx / h, (fy[f] - ym) / h])
+                M += V[f] * W * np.outer(p, p)
+                b += V[f] * W * p * fu[f]
+        if wall == "adami":
+            out[k] = 2 * Uw - (num / den if den >= 1e-12 else 0.0)
+        else:
+            assert np.linalg.det(M / M[0, 0]) > 1e-3      # never ill-conditioned on these strips
+            out[k] = 2 * Uw - np.linalg.solve(M, b)[0]
+    return out
+
+
 def brute_force(case, kernel, wall, operator, eta2=0.0):
     sigma, dwq, qmax = _shape(kernel)
     h, dx, Uw = case.h, case.dx, case.Uw
     R2 = round((qmax * h / dx) ** 2)            # (radius/dx)^2, an integer on these lattices
     fx, fy, fu, V = case.fluid.x, case.fluid.y, case.fluid.u, case.fluid.volume
     out = []
+    values = {}
     for a in case.probe:
         xa, ya, ua = fx[a], fy[a], fu[a]
         srcs = [(fx, fy, fu, V, np.arange(fx.size) != a)]
@@ -50,6 +98,14 @@ def brute_force(case, kernel, wall, operator, eta2=0.0):
         elif wall == "ffp":
             w = case.wall
             srcs.append((w.x, w.y, np.full(w.x.size, Uw), w.volume, np.ones(w.x.size, bool)))
+        elif wall in ("adami", "marrone"):
+            w = case.wall
+            if wall not in values:
+                values[wall] = _wall_values(case, kernel, wall, R2)
+            srcs.append((w.x, w.y, values[wall], w.volume, np.ones(w.x.size, bool)))
+        elif wall == "morris":
+            w = case.wall
+            srcs.append((w.x, w.y, Uw - np.minimum(0.5, -w.y / ya) * (ua - Uw), w.volume, np.ones(w.x.size, bool)))
         total = 0.0
         for sx, sy, su, sv, keep in srcs:
             ddx = xa - sx
