@@ -83,7 +83,8 @@ class Channel:
     Parameters
     ----------
     wall, operator, kernel : str or model object
-        Wall model (``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda``; ``none`` is refused),
+        Wall model (``gp-asm``, ``gp-u0m``, ``ffp``, ``takeda``; ``none`` is refused, and so are
+        ``adami``, ``morris``, ``marrone``, which have no solver yet),
         viscous operator (``mvt``, ``mcgvt``) and kernel (any of ``KERNELS``).
     h : float
         Smoothing length, > 0.
@@ -103,7 +104,13 @@ class Channel:
 
     def __init__(self, wall, operator, kernel, h, dx_over_h, *, L=2.0, B=1.0, eta2=0.0, physics=None,
                  skips=None):
-        self.wall = WALLS.resolve(wall, "wall", where=is_discrete)
+        w = WALLS.resolve(wall, "wall")
+        if w.discrete and not w.solvers:
+            raise InputError(f"`wall` {w.id!r} has no time-stepping solver or channel lattice sum yet (walls the "
+                             f"solvers accept: {', '.join(WALLS.ids(where=is_discrete))}); its lattice operator "
+                             f"is sphverify.verification.operator_check.ReferenceOperator({w.id!r}, ...) "
+                             f"(verify_operator) and its continuous Laplacian sphverify.laplacian")
+        self.wall = WALLS.resolve(w, "wall", where=is_discrete)
         self.operator = OPERATORS.resolve(operator, "operator")
         self.kernel = KERNELS.resolve(kernel, "kernel")
         h = positive("h", h)

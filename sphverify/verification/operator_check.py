@@ -85,8 +85,8 @@ def _check_model(wall, operator) -> tuple:
 
 
 # ----------------------------------------------------------------------------- references
-def _wall_model(wall: str):
-    """(code, param, needs_table) of a reference wall (``truncated``: no wall source)."""
+def _wall_model(wall):
+    """(code, param, needs_table) of a reference wall id or Wall object (``truncated``: no wall source)."""
     if wall == "truncated":
         return TRUNCATED, 0.0, False
     w = WALLS.resolve(wall, "wall", where=has_particles)
@@ -152,7 +152,8 @@ def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targ
     out = np.empty(targets.size)
     f = case.fluid
     code, param, table = _wall_model(wall)
-    sources = src.seen(wall, code, edges) if table else src.get(_SOURCE_SET[wall], wall_y)
+    wid = wall if isinstance(wall, str) else wall.id      # a Wall object: e.g. Morris(beta_max=inf)
+    sources = src.seen(wid, code, edges) if table else src.get(_SOURCE_SET[wid], wall_y)
     laplacian_at(f.x[targets], f.y[targets], f.u[targets], *sources,
                  0.0 if case.period is None else float(case.period), code, param,
                  case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,

@@ -51,29 +51,21 @@ def _wall_values(case, kernel, wall, R2):
     fx, fy, fu, V = case.fluid.x, case.fluid.y, case.fluid.u, case.fluid.volume
     w = case.wall
     out = np.empty(w.x.size)
-    for k in range(w.x.size):
+    for k in range(w.x.size):          # one wall particle at a time, all fluid particles at once
         xm, ym = w.x[k], (w.y[k] if wall == "adami" else -w.y[k])
-        num = den = 0.0
-        M = np.zeros((3, 3))
-        b = np.zeros(3)
-        for f in range(fx.size):
-            ddx = fx[f] - xm
-            if case.period is not None:
-                ddx = ddx - case.period * round(ddx / case.period)
-            n = round(ddx / dx) ** 2 + round((fy[f] - ym) / dx) ** 2
-            if n >= R2:
-                continue
-            W = sigma / h**2 * _w(kernel, math.sqrt(n) * dx / h)
-            if wall == "adami":
-                num += fu[f] * W
-                den += W
-            else:
-                p = np.array([1.0, ddx / h, (fy[f] - ym) / h])
-                M += V[f] * W * np.outer(p, p)
-                b += V[f] * W * p * fu[f]
+        ddx = fx - xm
+        if case.period is not None:
+            ddx = ddx - case.period * np.round(ddx / case.period)
+        n = np.rint(ddx / dx) ** 2 + np.rint((fy - ym) / dx) ** 2
+        m = n < R2
+        W = sigma / h**2 * _w(kernel, np.sqrt(n[m]) * dx / h)
         if wall == "adami":
-            out[k] = 2 * Uw - (num / den if den >= 1e-12 else 0.0)
+            den = np.sum(W)
+            out[k] = 2 * Uw - (np.sum(fu[m] * W) / den if den >= 1e-12 else 0.0)
         else:
+            p = np.stack([np.ones(W.size), ddx[m] / h, (fy[m] - ym) / h])
+            M = (p * (V[m] * W)) @ p.T
+            b = (p * (V[m] * W)) @ fu[m]
             assert np.linalg.det(M / M[0, 0]) > 1e-3      # never ill-conditioned on these strips
             out[k] = 2 * Uw - np.linalg.solve(M, b)[0]
     return out
