@@ -232,7 +232,7 @@ def test_operator_must_be_callable():
 def test_report_gates_check_their_arguments():
     rep = verify_operator(ReferenceOperator("gp-asm", "mvt", probes_only=True), kernel="wendland-c2", h=(0.1, 0.05))
     with pytest.raises(InputError, match="`wall`"):
-        rep.assert_behaves_like("adami")
+        rep.assert_behaves_like("dbc")          # not a built-in wall (adami is, since issue 13)
     with pytest.raises(InputError, match="`behaviour`"):
         rep.assert_verdict("linear", "explodes")
     assert set(REFERENCE_WALLS) >= {"truncated"} and MATCH_TOL == 1e-10
