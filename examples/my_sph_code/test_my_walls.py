@@ -42,16 +42,17 @@ def test_asm_ghosts_behave_like_gp_asm(periodic):
     assert report.shear_defect("linear", 0.05) == 0.0
 
 
-def test_morris_1997_against_takeda():
+def test_morris_1997_behaves_like_morris_and_differs_from_takeda_where_capped():
     report = verify_operator(morris, **KW)
     print(report)
+    report.assert_behaves_like("morris", operator="mvt")           # sphverify's built-in Morris 1997 wall
     # without the cap Morris's wall particles are Takeda's images (they sit at the mirror positions)
     verify_operator(morris_uncapped, **KW).assert_behaves_like("takeda", operator="mvt")
     # the cap beta <= 1.5 changes every row whose support holds a wall particle deeper than d_a / 2
     dev = report.behaves_like.deviations["takeda × mvt"]
     print(f"morris (capped): nearest {report.behaves_like.label}, deviation {report.behaves_like.deviation:.3g}; "
           f"deviation from takeda × mvt {dev:.3g}")
-    assert not report.behaves_like.matched and dev > 0.1
+    assert dev > 0.1
     where = report.compare("takeda", "mvt")
     print(where)
     for field in ("linear", "quadratic", "sine"):
@@ -59,13 +60,19 @@ def test_morris_1997_against_takeda():
     assert report.verdict("linear").behaviour == "diverges"           # the cap breaks Takeda's linear exactness
 
 
-def test_adami_2012_gets_its_verdicts_and_shear_defect():
+def test_adami_2012_behaves_like_adami():
     report = verify_operator(adami, **KW)
     print(report)
-    print(f"adami: nearest {report.behaves_like.label}, deviation {report.behaves_like.deviation:.3g}")
+    report.assert_behaves_like("adami", operator="mvt")             # sphverify's built-in Adami et al. 2012 wall
     assert report.fluid.matched and report.fluid.operator == "mvt" and not report.fluid.has_factor
     for field in ("linear", "quadratic", "sine"):
         assert report.verdict(field).behaviour in ("converges", "stagnates", "diverges")
     d = [report.shear_defect("linear", h) for h in KW["h"]]
     print(f"adami shear defect: {d}")
     assert np.ptp(d) < 1e-12 and abs(d[0]) < 0.5                        # self-similar, better than gp-u0m's 1/2
+
+
+@pytest.mark.sph_operator(behaves_like="adami", operator="mvt", **KW)
+def test_adami_gate():
+    """The Adami gate as a marker."""
+    return adami
