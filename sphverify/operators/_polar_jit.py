@@ -44,6 +44,21 @@ def graded_edges(a, T, breaks, unit):
 
 
 @njit(error_model="numpy")
+def disk_edges(breaks_q, h, smax):
+    """Ends of the radial pieces of the disk s < smax: each breakpoint circle (capped at smax), then smax.
+
+    Pieces run from the previous end; empty ones (end <= start) are skipped by the callers.
+    Shared by the polar quadrature and the wall pre-pass (``_wall_prepass_jit``).
+    """
+    nb = breaks_q.size
+    out = np.empty(nb + 1)
+    for ib in range(nb):
+        out[ib] = min(breaks_q[ib] * h, smax)
+    out[nb] = smax
+    return out
+
+
+@njit(error_model="numpy")
 def _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m, ext, lo, hi, xa, wa, wall_side):
     half = 0.5 * (hi - lo)
     if half <= 0.0:
@@ -96,12 +111,8 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
     hp = 0.5 * math.pi
     total = 0.0
     # disk s < min(y, R): whole circles in the fluid
-    smax = min(y, R)
-    nb = breaks_q.size
     a = 0.0
-    for ib in range(nb + 1):
-        b = breaks_q[ib] * h if ib < nb else smax
-        b = min(b, smax)
+    for b in disk_edges(breaks_q, h, min(y, R)):
         if b > a:
             for i in range(xr.size):
                 s = a + 0.5 * (b - a) * (xr[i] + 1.0)

@@ -19,7 +19,7 @@ from .._jit import njit
 from ..fields import _jit as fj
 from ..kernels._jit import shape
 from ..walls import _jit as wj
-from ._polar_jit import graded_edges
+from ._polar_jit import disk_edges, graded_edges
 
 
 @njit(error_model="numpy")
@@ -57,12 +57,8 @@ def half_plane_moments(c, h, kernel, field, radial, angular):
     hp = 0.5 * math.pi
     a0 = abs(c)
     if c > 0.0:      # whole circles s < min(c, R)
-        smax = min(c, R)
-        nb = breaks_q.size
         a = 0.0
-        for ib in range(nb + 1):
-            b = breaks_q[ib] * h if ib < nb else smax
-            b = min(b, smax)
+        for b in disk_edges(breaks_q, h, min(c, R)):
             if b > a:
                 for i in range(xr.size):
                     s = a + 0.5 * (b - a) * (xr[i] + 1.0)
