@@ -180,8 +180,8 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
     InputError
         If `h` is not in [1e-50, 1e50], any `y` is negative, above 1e50 or not
         finite, `Uw` is not finite or above 1e50 in magnitude, an id, `method`, `tol` or `order` is invalid, ``closed`` is
-        asked for where no closed form exists, or `wall` is ``takeda`` with slip
-        (f(0) != Uw) at y = 0.
+        asked for where no closed form exists, or `wall` is ``takeda`` (or
+        ``Morris(beta_max=inf)``) with slip (f(0) != Uw) at y = 0.
 
     Warns
     -----
@@ -190,7 +190,11 @@ def laplacian(field, wall, operator, kernel, h, y, Uw=0.0, *, method="auto", tol
 
     Notes
     -----
-    Points farther than the support from the wall get no wall work: the polar
+    ``adami`` and ``marrone`` first tabulate their seen value (Shepard average, MLS value)
+    in the wall depth by an integral over the fluid half-plane (``wall_extension``); the
+    quadratures split where it (or Morris's cap) is not smooth. Checked against the mpmath
+    reference ``reference_data/wall_models_reference.json`` (Gaussian) within 1e-12 of the
+    scale. Points farther than the support from the wall get no wall work: the polar
     rule then integrates whole circles only. Measured against the 30-digit
     mpmath reference in ``reference_data/`` (1536 cases, every kernel, wall and
     operator; ``tests/operators/test_reference.py``), relative to the scale

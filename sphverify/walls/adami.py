@@ -1,5 +1,3 @@
-import numpy as np
-
 from ._base import Wall
 from . import _jit
 
