@@ -99,3 +99,4 @@ def test_my_walls_on_disordered_particles(periodic):
     d = [adami_report.shear_defect("linear", h) for h in KW["h"]]
     print(f"adami on disordered particles: nearest {adami_report.behaves_like.label}; shear defect {d}")
     assert adami_report.fluid.matched and all(np.isfinite(d))
+    adami_report.assert_behaves_like("adami", operator="mvt")   # the built-in Adami on the same scattered particles
