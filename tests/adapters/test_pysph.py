@@ -150,21 +150,19 @@ def test_adami_wall_equals_a_brute_force_adami_at_every_fluid_particle(field, Uw
     assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref))
 
 
-def test_adami_wall_is_not_a_seed_model_and_transmits_almost_all_wall_shear():
+def test_adami_wall_is_no_seed_model_and_transmits_almost_all_wall_shear():
     rep = ap.verify_pysph(_op("adami"))
     assert rep.fluid.matched and rep.fluid.operator == "mvt"
-    assert not rep.behaves_like.matched and rep.behaves_like.deviation > 1e-2
+    seed = [k for k in rep.behaves_like.deviations if k.split(" × ")[0] in ("gp-asm", "gp-u0m", "ffp", "takeda")]
+    assert seed and min(rep.behaves_like.deviations[k] for k in seed) > 1e-2
     assert 0.0 < rep.shear_defect("linear", 0.05) < 0.05          # gp-u0m/ffp lose 1/2, gp-asm 0
 
 
 def test_adami_wall_behaves_like_builtin_adami():
     """Issue 13 done-when: behaves_like adami x mvt (eta2 = 0.01, WendlandQuintic) to <= 1e-10."""
-    from sphverify.verification.operator_check import REFERENCE_WALLS
-    from sphverify.walls import WALLS
-
-    if "adami" not in WALLS.ids() or "adami" not in REFERENCE_WALLS:
-        pytest.skip("sphverify has no built-in `adami` wall yet (issue 13 item 1)")
-    ap.verify_pysph(_op("adami")).assert_behaves_like("adami", operator="mvt", tol=1e-10)
+    rep = ap.verify_pysph(_op("adami"))
+    rep.assert_behaves_like("adami", operator="mvt", tol=1e-10)
+    assert rep.behaves_like.deviation <= 1e-10
 
 
 # ----------------------------------------------------------------------------- protocol and bad input
