@@ -22,6 +22,22 @@ The :math:`k_x = 0` block alone acts on row-uniform velocities: its bound
 which cannot see modes that vary along x. The bound of every k_x is returned
 as well (``kx_all``, ``dt_factor_kx``): for MCGVT the critical mode is not a row mode.
 
+Solving every block whole costs nx ny^3 (9.6 s at h = 0.005, dx/h = 0.5). Away from the
+walls a block is the Toeplitz matrix of the bulk symbol
+
+.. math:: f(\theta_x, \theta_y) = cV\sum_{(m, n)} w(m\,dx, n\,dx)
+          \bigl(1 - \cos(m\theta_x)\cos(n\theta_y)\bigr),
+
+whose finite sections have their eigenvalues within the symbol's range over
+:math:`\theta_y` (U0M and FFP blocks are such sections, and ASM's mirror makes the
+eigenvalues samples :math:`f(\theta_x, \pi j/ny)`); what the walls add beyond that range
+is a mode localised within a few interaction radii of a wall (Takeda's heavier
+diagonal). So the default ``method="symbol"`` solves a representative channel of
+:data:`REP_ROWS` rows (its two wall blocks) at every k_x and takes the larger of its
+largest |eigenvalue| and the symbol's extremes: a cost that does not grow with ny, a
+bound never above the whole channel's (rounding aside) and below it by O(1/ny^2) at
+most where the bulk is critical (<= 1e-3 relative at ny = 40, 2.4e-4 at ny = 80).
+
 Once the lattice shears (row j displaced by :math:`s_j` along x) it still commutes
 with translations by dx, so the same split holds with complex Hermitian blocks
 :math:`\mathsf L(k_x)_{ab} = \sum_{p \in \mathrm{row}\ a}\mathsf L_{p q_b}
@@ -36,6 +52,7 @@ configurations a run visits is stable whatever the order of those configurations
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,6 +122,22 @@ def _weight_table(pair, dx, n_max, m_max):
     return t
 
 
+#: ``method="symbol"``: a channel of at most ``max(REP_ROWS, REP_REACHES * reach/dx)`` rows is
+#: solved exactly; a wider one through a representative channel of that many rows (both wall
+#: blocks, with the wall-localised modes) together with the bulk symbol (the modes of the interior).
+REP_ROWS = 32
+#: Interaction radii of rows each wall block of the representative channel spans at least.
+REP_REACHES = 2
+#: Samples of theta_y in [0, pi] of the bulk symbol before Newton refines its extremes.
+SYMBOL_SAMPLES = 256
+#: Bounds kept by :func:`stability_bound` (least recently used first out).
+CACHE_SIZE = 64
+#: Largest number of matrix entries of one stack of blocks (memory of the eigen-analysis: 8 MB).
+STACK_ENTRIES = 1 << 20
+
+_BOUNDS: OrderedDict = OrderedDict()
+
+
 def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=None) -> StabilityBound:
     """The bound for the lattice, operator, kernel, wall model and eta2 of a ``Channel``.
 
@@ -117,72 +150,151 @@ def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=No
         ghosts and Takeda images following their rows). Default: unsheared.
     wall_shift : (float, float)
         x displacement of the bottom and top FFP rows (they move with their walls).
-    method : {"table", "probe"}, optional
-        ``table``: the blocks from the tabulated pair weight (unsheared lattice only);
-        ``probe``: the columns from the solver's ``evaluate`` applied to one impulse
-        per row (any shifts). Default: ``table`` without shifts, else ``probe``.
+    method : {"symbol", "table", "probe"}, optional
+        ``table``: every block from the tabulated pair weight, solved whole (unsheared
+        lattice only; its cost grows like ny^3 nx); ``symbol``: the same where the
+        channel has at most ``max(REP_ROWS, REP_REACHES reach/dx)`` rows, else each
+        block's largest |eigenvalue| from a representative channel of that many rows (the
+        wall blocks) and the bulk symbol's extremes over theta_y (the interior), the larger of
+        the two, so that the cost does not grow with the number of rows (unsheared lattice
+        only); ``probe``: the columns from the solver's ``evaluate`` applied to one impulse
+        per row (any shifts). Default: ``symbol`` without shifts, else ``probe``.
 
     Returns
     -------
     StabilityBound
+        With ``symbol`` on a wide channel, ``row`` is that of the representative
+        channel's mode carried to the wall it sits at, or ``ny // 2`` when the bulk
+        symbol is the larger (a mode of the interior).
 
     Raises
     ------
     InputError
-        `method` unknown, ``table`` with shifts, or `row_shift` of the wrong shape.
+        `method` unknown, ``table`` or ``symbol`` with shifts, or `row_shift` of the wrong shape.
+
+    Notes
+    -----
+    The ``symbol`` bound is never above the ``table`` one (checked along the h-ladder
+    in tests/solver/test_stability_symbol.py): the interior modes of every block lie
+    within the symbol's range over theta_y, and the wall-localised ones decay into the
+    interior within a few interaction radii, which the representative channel holds.
+    Unsheared bounds are cached (:data:`CACHE_SIZE`), keyed by the pair record, the wall
+    model, dx, L and the row and column counts: everything the blocks are built from.
     """
     sheared = row_shift is not None or any(float(s) != 0.0 for s in wall_shift)
     if method is None:
-        method = "probe" if sheared else "table"
-    choice("method", method, ("table", "probe"))
-    if method == "table" and sheared:
-        raise InputError("`method` 'table' is for the unsheared lattice; use 'probe' with shifts")
+        method = "probe" if sheared else "symbol"
+    choice("method", method, ("symbol", "table", "probe"))
+    if method != "probe" and sheared:
+        raise InputError(f"`method` {method!r} is for the unsheared lattice; use 'probe' with shifts")
     lat = channel.lattice
-    if method == "table":
-        blocks = _table_blocks(channel)
-    else:
+    if method == "probe":
         shift = np.zeros(lat.ny) if row_shift is None else np.asarray(row_shift, dtype=float)
         if shift.shape != (lat.ny,):
             raise InputError(f"`row_shift` must have shape ({lat.ny},), got {shift.shape}")
-        blocks = _probe_blocks(channel, shift, wall_shift)
-    return _bound_of_blocks(blocks, lat)
+        return _bound_of_blocks(_probe_blocks(channel, shift, wall_shift), lat)
+    rep = _rep_rows(channel)
+    if method == "symbol" and lat.ny > rep:
+        return _cached(("symbol", rep, *_lattice_key(channel)), lambda: _symbol_bound(channel, rep))
+    return _cached(("table", *_lattice_key(channel)),
+                   lambda: _bound_of_blocks(_block_chunks(channel, lat.ny, _thetas(lat)), lat))
+
+
+def _hashable(v):
+    """`v` as a cache key: arrays by dtype, shape and bytes, tuples element by element."""
+    if isinstance(v, np.ndarray):
+        return ("array", v.dtype.str, v.shape, v.tobytes())
+    if isinstance(v, tuple):
+        return tuple(_hashable(e) for e in v)
+    return v
+
+
+def _lattice_key(channel) -> tuple:
+    """What the unsheared blocks depend on: the pair record, the wall model, dx, L, nx and ny."""
+    lat = channel.lattice
+    return (_hashable(tuple(channel.pair)), int(channel.wall.code), float(lat.dx), float(lat.L), lat.nx, lat.ny)
+
+
+def _cached(key, compute):
+    """The bound under `key`, computed by `compute()` on a miss; at most :data:`CACHE_SIZE` kept."""
+    hit = _BOUNDS.get(key)
+    if hit is None:
+        hit = _BOUNDS[key] = compute()
+        while len(_BOUNDS) > CACHE_SIZE:
+            _BOUNDS.popitem(last=False)
+    else:
+        _BOUNDS.move_to_end(key)
+    return hit
+
+
+def _rep_rows(channel) -> int:
+    """Rows of the representative channel: ``max(REP_ROWS, 2 REP_REACHES reach/dx)``, even."""
+    m_max = int(math.floor(channel.lattice.reach / channel.lattice.dx))
+    return max(REP_ROWS, 2 * REP_REACHES * (m_max + 1))
+
+
+def _thetas(lat):
+    """:math:`k_x dx` of the blocks, k = 0 .. nx/2 (kx = 2 pi k / L)."""
+    return 2.0 * math.pi * np.arange(lat.nx // 2 + 1) / lat.nx
+
+
+def _row_cosines(channel, thetas):
+    """(tc, tsum): tc[n, k] = sum_m w(m dx, n dx) cos(m theta_k), tsum[n] = sum_m w(m dx, n dx), n = 0 .. reach/dx."""
+    lat = channel.lattice
+    m_max = int(math.floor(lat.reach / lat.dx))
+    table = _weight_table(channel.pair, lat.dx, m_max, m_max)
+    m = np.arange(-m_max, m_max + 1)
+    return table @ np.cos(np.outer(m, thetas)), table.sum(axis=1)
+
+
+def _block_chunks(channel, ny, thetas):
+    """(kx, stack) chunks: stack[k] is the block of a channel of `ny` rows at k_x dx = thetas[k].
+
+    The block formula of the module docstring, for the lattice spacing, models and walls of
+    `channel` but `ny` rows (the representative channel when `ny` is not the channel's own).
+    """
+    lat = channel.lattice
+    wall_code, c = channel.wall.code, channel.pair.prefactor
+    tc, rows = _row_cosines(channel, thetas)
+    n_pad = max(2 * ny + 1, rows.size)              # offsets up to 2 ny (the top ghosts); w = 0 beyond reach
+    pad = np.zeros((n_pad, thetas.size))
+    pad[:rows.size] = tc
+    tsum = np.zeros(n_pad)
+    tsum[:rows.size] = rows
+    a = np.arange(ny)[:, None]
+    b = np.arange(ny)[None, :]
+    d_fluid, d_bottom, d_top = np.abs(a - b), a + b + 1, 2 * ny - a - b - 1
+    ya = (np.arange(ny) + 0.5) * lat.dx
+    diag = tsum[d_fluid].sum(axis=1)
+    s0_b, s0_t = tsum[d_bottom], tsum[d_top]
+    if wall_code == TAKEDA:
+        d_b = (np.arange(ny) + 0.5) * lat.dx             # depth of the image of row b
+        diag = diag + (s0_b * (1.0 + d_b[None, :] / ya[:, None])).sum(axis=1) \
+            + (s0_t * (1.0 + d_b[::-1][None, :] / ya[::-1][:, None])).sum(axis=1)
+    else:
+        diag = diag + s0_b.sum(axis=1) + s0_t.sum(axis=1)
+    per_k = np.ascontiguousarray(pad.T)             # (nk, offsets)
+    step = max(1, STACK_ENTRIES // (ny * ny))
+    for k0 in range(0, thetas.size, step):
+        cols = per_k[k0:k0 + step]
+        mat = -cols[:, d_fluid]
+        if wall_code == GP_ASM:
+            mat += cols[:, d_bottom]
+            mat += cols[:, d_top]
+        mat[:, np.arange(ny), np.arange(ny)] += diag
+        mat *= c * lat.volume
+        yield thetas[k0:k0 + step] / lat.dx, mat
 
 
 def _table_blocks(channel):
     """(kx, matrix) per x-wavenumber from the tabulated pair weight (the unsheared lattice)."""
     lat = channel.lattice
-    wall_code, c = channel.wall.code, channel.pair.prefactor
-    ny, nx, dx = lat.ny, lat.nx, lat.dx
-    m_max = int(math.floor(lat.reach / dx))
-    n_max = 2 * ny + m_max + 1
-    table = _weight_table(channel.pair, dx, n_max, m_max)
-    a = np.arange(ny)[:, None]
-    b = np.arange(ny)[None, :]
-    m = np.arange(-m_max, m_max + 1)
-    fluid = table[np.abs(a - b)]                     # (ny, ny, 2M+1): offsets y_a - y_b
-    ghost_bottom = table[a + b + 1]                  # mirror of b below y = 0: y_a + y_b
-    ghost_top = table[2 * ny - a - b - 1]            # mirror of b above y = B
-    ya = (np.arange(ny) + 0.5) * dx
-    diag = fluid.sum(axis=(1, 2))
-    s0_b, s0_t = ghost_bottom.sum(axis=2), ghost_top.sum(axis=2)
-    if wall_code == TAKEDA:
-        d_b = (np.arange(ny) + 0.5) * dx             # depth of the image of row b
-        diag = diag + (s0_b * (1.0 + d_b[None, :] / ya[:, None])).sum(axis=1) \
-            + (s0_t * (1.0 + d_b[::-1][None, :] / ya[::-1][:, None])).sum(axis=1)
-    else:
-        diag = diag + s0_b.sum(axis=1) + s0_t.sum(axis=1)
-    for k in range(nx // 2 + 1):          # one small eigenproblem per x-wavenumber
-        kx = 2.0 * math.pi * k / lat.L
-        cosm = np.cos(kx * m * dx)
-        mat = -(fluid @ cosm)
-        if wall_code == GP_ASM:
-            mat = mat + ghost_bottom @ cosm + ghost_top @ cosm
-        mat[np.diag_indices(ny)] += diag
-        yield kx, c * lat.volume * mat
+    for kxs, stack in _block_chunks(channel, lat.ny, _thetas(lat)):
+        yield from zip(kxs, stack)
 
 
 def _probe_blocks(channel, shift, wall_shift):
-    """(kx, matrix) per x-wavenumber from unit impulses through the particle solver's ``evaluate``."""
+    """(kx, matrix) chunks from unit impulses through the particle solver's ``evaluate``."""
     lat = channel.lattice
     ny, nx = lat.ny, lat.nx
     x0, _, row = lat.fluid()
@@ -198,31 +310,115 @@ def _probe_blocks(channel, shift, wall_shift):
         cols[b] = channel.laplacian(x, e, 0.0, 0.0, ffp_x)[0]
     # separation of particle p from row b's impulse particle; exp(i kx L) = 1, so no wrap is needed
     sep = x[None, :] - x[np.arange(ny) * nx][:, None]             # (ny, n)
-    for k in range(nx // 2 + 1):
-        kx = 2.0 * math.pi * k / lat.L
+    for kx in _thetas(lat) / lat.dx:
         ph = cols * np.exp(-1j * kx * sep)
-        # block[a, b] = sum over p in row a of L_{p, q_b} exp(-i kx (x_p - x_q_b))
+        # block[a, b] = sum over p in row a of L_{p, q_b} exp(-i kx (x_p - x_q_b)); Hermitian as L is
+        # symmetric: symmetrise the rounding
         mat = -ph.reshape(ny, ny, nx).sum(axis=2).T
-        yield kx, mat
+        yield np.array([kx]), 0.5 * (mat + mat.conj().T)[None]
 
 
-def _bound_of_blocks(blocks, lat) -> StabilityBound:
+def _largest_abs_eigenvalues(chunks, *, mirror=False):
+    r"""(kx, max |lambda| of each block, the block where it is largest over all): the blocks of `chunks`.
+
+    The blocks are Hermitian (L is symmetric). With `mirror` they are also symmetric under
+    the reflection of the rows (the same wall model at both walls, an even row count): then
+    the even and odd halves :math:`A_{11} \pm A_{12}J` are solved instead of the whole.
+    """
+    kxs, lams, worst = [], [], (-1.0, None)
+    for kx, stack in chunks:
+        if mirror:
+            half = stack.shape[1] // 2
+            a11, a12j = stack[:, :half, :half], stack[:, :half, half:][:, :, ::-1]
+            lam = np.concatenate([np.linalg.eigvalsh(a11 + a12j), np.linalg.eigvalsh(a11 - a12j)], axis=1)
+            top = np.max(np.abs(lam), axis=1)
+        else:
+            lam = np.linalg.eigvalsh(stack)
+            top = np.maximum(np.abs(lam[:, 0]), np.abs(lam[:, -1]))
+        i = int(np.argmax(top))
+        if top[i] > worst[0]:
+            worst = (float(top[i]), stack[i])
+        kxs.append(kx)
+        lams.append(top)
+    return np.concatenate(kxs), np.concatenate(lams), worst[1]
+
+
+def _peak_row(block) -> int:
+    """Row where the eigenvector of `block`'s largest |eigenvalue| peaks."""
+    lam, vec = np.linalg.eigh(block)
+    return int(np.argmax(np.abs(vec[:, int(np.argmax(np.abs(lam)))])))
+
+
+def _bound(kxs, lam, row, lat) -> StabilityBound:
+    """The :class:`StabilityBound` of the largest |eigenvalue| `lam` of each block at `kxs` (first worst)."""
+    lam_h2 = lam * lat.h**2
+    with np.errstate(divide="ignore"):
+        cs = np.where(lam_h2 > 0, 2.0 / lam_h2, math.inf)
+    i = int(np.argmin(cs))
+    return StabilityBound(dt_factor_max=float(cs[i]), lambda_max_h2=float(lam_h2[i]), kx=float(kxs[i]),
+                          row=int(row), dt_factor_rows=float(cs[0]), kx_all=tuple(float(k) for k in kxs),
+                          dt_factor_kx=tuple(float(c) for c in cs))
+
+
+def _bound_of_blocks(chunks, lat) -> StabilityBound:
     """C_max of each block and of all: Euler is stable iff |1 + C h^2 lambda| <= 1 for every eigenvalue."""
-    kxs, cs = [], []
-    best = (0.0, 0.0, 0, math.inf)
-    for kx, mat in blocks:
-        # the blocks are Hermitian (L is symmetric); symmetrise the rounding of the probed ones
-        herm = 0.5 * (mat + mat.conj().T)
-        lam, vec = np.linalg.eigh(herm)
-        i = int(np.argmax(np.abs(lam)))
-        lam_h2 = abs(lam[i]) * lat.h**2
-        c_k = 2.0 / lam_h2 if lam_h2 > 0 else math.inf
-        kxs.append(float(kx))
-        cs.append(float(c_k))
-        if c_k < best[3]:
-            best = (lam_h2, float(kx), int(np.argmax(np.abs(vec[:, i]))), c_k)
-    return StabilityBound(dt_factor_max=float(best[3]), lambda_max_h2=float(best[0]), kx=best[1], row=best[2],
-                          dt_factor_rows=cs[0], kx_all=tuple(kxs), dt_factor_kx=tuple(cs))
+    kxs, lam, worst = _largest_abs_eigenvalues(chunks)
+    return _bound(kxs, lam, _peak_row(worst), lat)
+
+
+def _symbol_bound(channel, rep) -> StabilityBound:
+    """The ``symbol`` bound of a channel wider than `rep` rows (see :func:`stability_bound`)."""
+    lat = channel.lattice
+    thetas = _thetas(lat)
+    kxs, lam_walls, _ = _largest_abs_eigenvalues(_block_chunks(channel, rep, thetas), mirror=True)
+    lam_bulk = _symbol_extremes(channel, thetas)
+    lam = np.maximum(lam_walls, lam_bulk)
+    i = int(np.argmax(lam))
+    if lam_walls[i] >= lam_bulk[i]:
+        row = _peak_row(_next_block(channel, rep, thetas[i]))
+        row = row if row < rep // 2 else row + lat.ny - rep       # the top wall's rows keep their distance
+    else:
+        row = lat.ny // 2
+    return _bound(kxs, lam, row, lat)
+
+
+def _next_block(channel, ny, theta):
+    """The block of a channel of `ny` rows at k_x dx = `theta` alone."""
+    return next(_block_chunks(channel, ny, np.array([theta])))[1][0]
+
+
+def _symbol_extremes(channel, thetas):
+    r"""max |f| over theta_y in [0, pi] of the bulk symbol at each theta_x = `thetas`.
+
+    .. math:: f(\theta_x, \theta_y) = cV\Bigl[\sum_{(m, n)} w_{mn}
+              - \sum_{n} w_n(\theta_x)\cos(n\theta_y)\Bigr],
+              \quad w_n(\theta_x) = \sum_m w(m\,dx, n\,dx)\cos(m\theta_x),
+
+    the eigenvalue of the interior rows' operator on :math:`e^{i(m\theta_x + n\theta_y)}`.
+    Its largest and smallest values are found on :data:`SYMBOL_SAMPLES` samples of theta_y,
+    then refined by Newton steps on f' (kept only where they do not lower the maximum).
+    """
+    lat = channel.lattice
+    tc, rows = _row_cosines(channel, thetas)                       # (M + 1, nk)
+    total = rows[0] + 2.0 * rows[1:].sum()                         # rows +n and -n
+    n = np.arange(rows.size, dtype=float)
+    eps = (np.where(n > 0, 2.0, 1.0)[:, None] * tc).T              # (nk, M + 1)
+    scale = channel.pair.prefactor * lat.volume
+    ty = np.linspace(0.0, math.pi, SYMBOL_SAMPLES)
+    samples = scale * (total - eps @ np.cos(np.outer(n, ty)))      # (nk, samples)
+    out = np.zeros(thetas.size)
+    for pick, keep in ((np.argmax, np.maximum), (np.argmin, np.minimum)):
+        at = pick(samples, axis=1)
+        t = ty[at]
+        for _ in range(6):        # Newton on f'(t) = cV sum eps_n n sin(n t), f'' = cV sum eps_n n^2 cos(n t)
+            d1 = np.sum(eps * n * np.sin(np.outer(t, n)), axis=1)
+            d2 = np.sum(eps * n * n * np.cos(np.outer(t, n)), axis=1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = np.clip(t - np.where(d2 != 0, d1 / d2, 0.0), 0.0, math.pi)
+        refined = scale * (total - np.sum(eps * np.cos(np.outer(t, n)), axis=1))
+        best = keep(samples[np.arange(thetas.size), at], refined)
+        out = np.maximum(out, np.abs(best))
+    return out
 
 
 def row_stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0)) -> float:
