@@ -122,8 +122,8 @@ def _weight_table(pair, dx, n_max, m_max):
     return t
 
 
-#: ``method="symbol"``: a channel of at most ``max(REP_ROWS, REP_REACHES * reach/dx)`` rows is
-#: solved exactly; a wider one through a representative channel of that many rows (both wall
+#: ``method="symbol"``: a channel of at most ``max(REP_ROWS, 2 REP_REACHES (reach/dx + 1))`` rows
+#: is solved whole; a wider one through a representative channel of that many rows (both wall
 #: blocks, with the wall-localised modes) together with the bulk symbol (the modes of the interior).
 REP_ROWS = 32
 #: Interaction radii of rows each wall block of the representative channel spans at least.
@@ -153,7 +153,7 @@ def stability_bound(channel, *, row_shift=None, wall_shift=(0.0, 0.0), method=No
     method : {"symbol", "table", "probe"}, optional
         ``table``: every block from the tabulated pair weight, solved whole (unsheared
         lattice only; its cost grows like ny^3 nx); ``symbol``: the same where the
-        channel has at most ``max(REP_ROWS, REP_REACHES reach/dx)`` rows, else each
+        channel has at most ``max(REP_ROWS, 2 REP_REACHES (reach/dx + 1))`` rows, else each
         block's largest |eigenvalue| from a representative channel of that many rows (the
         wall blocks) and the bulk symbol's extremes over theta_y (the interior), the larger of
         the two, so that the cost does not grow with the number of rows (unsheared lattice
@@ -228,7 +228,7 @@ def _cached(key, compute):
 
 
 def _rep_rows(channel) -> int:
-    """Rows of the representative channel: ``max(REP_ROWS, 2 REP_REACHES reach/dx)``, even."""
+    """Rows of the representative channel: ``max(REP_ROWS, 2 REP_REACHES (reach/dx + 1))``, even."""
     m_max = int(math.floor(channel.lattice.reach / channel.lattice.dx))
     return max(REP_ROWS, 2 * REP_REACHES * (m_max + 1))
 

@@ -1,6 +1,6 @@
 """Peak resident memory of ``simulate`` along the h-ladder, both solvers, each case in a fresh process.
 
-    python tests/benchmarks/memory_ladder.py [--out docs/results/memory] [--quick] [--warm]
+    python tests/benchmarks/memory_ladder.py [--out docs/results/memory] [--quick] [--warm] [--solvers rows]
 
 Each case runs in its own ``python -c`` child, so that ``ru_maxrss`` (the child's peak resident
 set) belongs to that case alone: Python, numpy, numba, the compilation of what the case runs and
@@ -44,9 +44,13 @@ LADDER = (0.1, 0.05, 0.02, 0.01, 0.005)
 SCENES = (("couette", "gp-u0m"), ("poiseuille", "gp-asm"))
 
 
-def cases(quick):
+RUNS = {"rows": "criterion", "particles": "20"}
+
+
+def cases(quick, solvers=tuple(RUNS)):
     hs = LADDER[:3] if quick else LADDER
-    for solver, run in (("rows", "criterion"), ("particles", "20")):
+    for solver in solvers:
+        run = RUNS[solver]
         for scene, wall in SCENES:
             for h in hs:
                 yield solver, scene, wall, h, run
@@ -83,10 +87,11 @@ def main(argv=None):
     ap.add_argument("--out", default="memory", help="path without suffix of the .json and .md written")
     ap.add_argument("--quick", action="store_true", help="h = 0.1, 0.05, 0.02 only")
     ap.add_argument("--warm", action="store_true", help="run each case once before measuring it")
+    ap.add_argument("--solvers", default=",".join(RUNS), help="comma-separated: rows, particles (default both)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     records = []
-    for case in cases(args.quick):
+    for case in cases(args.quick, tuple(args.solvers.split(","))):
         rec = measure(case, args.warm)
         base = next((r["peak_mb"] for r in records if (r["solver"], r["scene"], r["wall"], r["h"])
                      == (rec["solver"], rec["scene"], rec["wall"], LADDER[0])), rec["peak_mb"])

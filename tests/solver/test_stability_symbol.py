@@ -10,10 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from _independent import bulk_symbol_bound
+from _independent import bulk_symbol_bound, lattice_weights
 
 from sphverify.errors import InputError
-from sphverify.kernels import KERNELS
 from sphverify.solver import stability
 from sphverify.solver.discrete import Channel
 from sphverify.solver.stability import _table_blocks, stability_bound
@@ -27,16 +26,8 @@ STRICT = 2e-3
 
 def _symbol(op, kernel_id, h, dx, kx, ty):
     """f(kx dx, ty) = c V sum_{(m, n) != 0} w (1 - cos(kx m dx) cos(n ty)), w from the kernel alone."""
-    k = KERNELS.resolve(kernel_id)
-    M = int(k.support * h / dx) + 1
-    m, n = np.meshgrid(np.arange(-M, M + 1), np.arange(-M, M + 1), indexing="ij")
-    m, n = m.ravel(), n.ravel()
-    r = np.hypot(m * dx, n * dx)
-    keep = (m * m + n * n > 0) & (r < k.support * h * (1 - 1e-10))
-    m, n, r = m[keep], n[keep], r[keep]
-    w = k.dwds_over_s(r, h) * (1.0 if op == "mvt" else (m * dx) ** 2 / r**2)
-    c = 2.0 if op == "mvt" else 8.0
-    return np.array([c * dx * dx * np.sum(w * (1 - np.cos(kx * m * dx) * np.cos(n * t))) for t in ty])
+    m, n, cw = lattice_weights(op, kernel_id, dx / h)       # at h = 1: f scales like 1/h^2
+    return np.array([np.sum(cw * (1 - np.cos(kx * m * dx) * np.cos(n * t))) * (dx / h) ** 2 / h**2 for t in ty])
 
 
 @pytest.mark.parametrize("op, kernel", [("mvt", "gaussian3"), ("mcgvt", "wendland-c2")])
