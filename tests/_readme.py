@@ -21,10 +21,16 @@ def text(path="README.md"):
 
 
 def row(first_cell, path="README.md"):
-    """The cells (stripped) of the table row of `path` whose first cell starts with `first_cell`."""
+    """The cells (stripped) of the table row of `path` whose first cell starts with `first_cell`.
+
+    A tuple `first_cell` matches the leading cells exactly (``("Couette", "gp-asm", "mvt")``).
+    """
     for line in text(path).splitlines():
         cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
-        if cells and cells[0].startswith(first_cell):
+        if isinstance(first_cell, tuple):
+            if tuple(cells[:len(first_cell)]) == first_cell:
+                return cells
+        elif cells and cells[0].startswith(first_cell):
             return cells
     raise AssertionError(f"{path} has no table row starting with {first_cell!r}")
 

@@ -29,8 +29,12 @@ message naming the argument. Nothing else escapes, nothing hangs (``MAX_STEPS``,
 * ``laplacian``: +f'' beyond the kernel support (compact kernels) -- the bulk identity;
   ``discrete_laplacian``: 0 on the linear field for GP-ASM (odd symmetry of the ghosts).
 """
+import inspect
 import math
+import re
+import traceback
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -80,15 +84,39 @@ EDGE_REALS = st.one_of(
 HOSTILE = st.one_of(EDGE_REALS, NOT_NUMBERS)
 
 
+_PACKAGE = Path(sphverify.__file__).resolve().parent
+
+#: Open (issue 14): refusals whose message names the argument without backticks (or names only
+#: another one). Accepted by ``_refused_properly`` only if the plain name is there; each has a
+#: strict xfail below (``test_known_unbackticked_refusals``) that turns red once it is fixed.
+KNOWN_UNBACKTICKED = (
+    re.compile(r"more than MAX_PARTICLES"),                    # solver/lattice.py: h, dx_over_h
+    re.compile(r"`B/dx` must be a positive integer"),          # scenes/_lattice.py: h
+    re.compile(r"must be at least 3 interaction radii"),       # solver/lattice.py: h
+)
+
+
 def _refused_properly(exc, *names):
-    """The contract of a refusal: InputError or TypeError, naming one of `names`."""
+    """The contract of a refusal: ``InputError``, or the ``TypeError`` of sphverify's own type
+    checks (raised in sphverify's code, not by numpy or Python underneath), whose message names
+    one of `names` in backticks, as the signature spells it."""
+    __tracebackhide__ = True
     assert isinstance(exc, (InputError, TypeError)), f"{type(exc).__name__}: {exc}"
+    if not isinstance(exc, InputError):
+        last = traceback.extract_tb(exc.__traceback__)[-1]
+        assert Path(last.filename).resolve().is_relative_to(_PACKAGE), (
+            f"TypeError not raised by sphverify's checks ({last.filename}:{last.lineno}): {exc}")
     msg = str(exc)
-    assert any(f"`{n}`" in msg or f"{n}" in msg for n in names), f"message does not name {names}: {msg}"
+    if any(p.search(msg) for p in KNOWN_UNBACKTICKED) and \
+            any(re.search(rf"(?<![\w`]){re.escape(n)}(?![\w`])", msg) for n in names):
+        return
+    assert any(f"`{n}`" in msg for n in names), f"message does not name `{'`/`'.join(names)}`: {msg}"
 
 
 def _call(fn, *names, **kw):
     """fn(**kw), or None after checking that a refusal names one of `names`."""
+    params = inspect.signature(fn).parameters
+    assert set(names) <= set(params), f"{set(names) - set(params)} not in the signature of {fn}"
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)   # a RuntimeWarning escaping is a crash too
         try:
@@ -382,11 +410,24 @@ def test_discrete_laplacian_one_hostile_argument(name, value):
     pytest.param(dict(save_times=0.1), "`save_times`.*1-D", id="save_times-scalar-was-TypeError-unnamed"),
     pytest.param(dict(save_times=[[0.1]]), "`save_times`.*1-D", id="save_times-2d"),
     pytest.param(dict(save_times=[1e6], t_end=None), "`save_times`.*tau_max", id="save_times-past-tau_max-dropped"),
-    pytest.param(dict(start=np.array(["rest", "steady"])), "start", id="start-array-was-ValueError"),
+    pytest.param(dict(start=np.array(["rest", "steady"])), "`start`", id="start-array-was-ValueError"),
 ])
 def test_simulate_refusals(kw, match):
     with pytest.raises(InputError, match=match):
         sphverify.simulate(**{**BASE, **kw})
+
+
+@pytest.mark.xfail(strict=True, reason="open: the message names the argument without backticks")
+@pytest.mark.parametrize("kw, name", [
+    pytest.param(dict(dx_over_h=0.001953125), "dx_over_h", id="max-particles"),
+    pytest.param(dict(h=2.0), "h", id="b-over-dx-names-only-dx_over_h"),
+    pytest.param(dict(h=1.0), "h", id="period-shorter-than-three-radii"),
+])
+def test_known_unbackticked_refusals(kw, name):
+    with pytest.raises(InputError) as info:
+        sphverify.simulate(**{**BASE, **kw})
+    assert any(p.search(str(info.value)) for p in KNOWN_UNBACKTICKED)
+    assert f"`{name}`" in str(info.value)
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -490,5 +531,5 @@ def test_deviation_of_a_scene_at_rest_is_the_absolute_energy():
 
 @pytest.mark.parametrize("kw", [dict(solver=np.array(["rows"])), dict(takeda=["integral"])])
 def test_solver_and_takeda_ids_must_be_strings(kw):
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=f"`{next(iter(kw))}`"):
         sphverify.simulate("couette", "takeda", "mvt", h=0.2, t_end=0.1, **kw)

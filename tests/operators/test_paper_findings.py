@@ -116,3 +116,17 @@ def test_mvt_and_mcgvt_are_alike_but_not_identical(wall, field, kid):
 def test_u0m_linear_wall_value_closed_forms_of_the_readme_table(kid, closed):
     got = sphverify.laplacian("linear", "gp-u0m", "mvt", kid, 1.0, [0.0])[0]
     assert abs(got - closed) < 1e-13
+
+
+@pytest.mark.parametrize("kid, closed", sorted(U0M_LINEAR_WALL_VALUE.items()))
+def test_readme_kernel_table_prints_the_u0m_wall_values(kid, closed):
+    """The README's kernel table (10 decimals) against the closed forms worked out by hand,
+    MCGVT = 4/3 of MVT, and against the computed wall values."""
+    import _readme
+    cells = _readme.row((f"`{kid}`",))
+    mvt, mcgvt = cells[1], cells[2]
+    _readme.assert_as_printed(closed, mvt, f"{kid}: closed form, MVT")
+    _readme.assert_as_printed(4 / 3 * closed, mcgvt, f"{kid}: 4/3 closed form, MCGVT")
+    for op, figure in (("mvt", mvt), ("mcgvt", mcgvt)):
+        got = sphverify.laplacian("linear", "gp-u0m", op, kid, 1.0, [0.0])[0]
+        _readme.assert_as_printed(got, figure, f"{kid}: computed, {op}")

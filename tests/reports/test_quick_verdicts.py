@@ -22,12 +22,17 @@ ROUNDING = 1e-13
 
 
 @pytest.fixture(scope="module")
-def outcomes():
-    results = {}
+def results():
+    out = {}
     for claim in CLAIMS:
         for case in claim.cases(PLAN):
-            if case.key not in results:
-                results[case.key] = compute_case(case)[0]
+            if case.key not in out:
+                out[case.key] = compute_case(case)[0]
+    return out
+
+
+@pytest.fixture(scope="module")
+def outcomes(results):
     return {c.id: evaluate(c, lambda case: results[case.key], PLAN) for c in CLAIMS}
 
 
@@ -91,19 +96,29 @@ def test_solver_verdicts_and_figures_match_the_readme(outcomes):
                               "ASM profile error at h = 0.02")
 
 
-def test_report_summary_prints_the_measured_column_of_this_run(outcomes):
+def test_report_summary_prints_the_thresholds_and_measured_column_of_this_run(outcomes):
     for claim in CLAIMS:
-        if claim.level != "solver":
-            continue
-        cells = _readme.row(claim.statement[:40], "docs/report_summary.md")
+        cells = [c.replace("\\|", "|") for c in _readme.row(claim.statement[:40], "docs/report_summary.md")]
+        assert cells[1] == claim.quantity(), claim.id           # the thresholds applied
         measured = outcomes[claim.id].measured
         assert cells[-1] == f"**{outcomes[claim.id].status}**"
         ours, theirs = _readme.printed(measured), _readme.printed(cells[2])
         assert len(ours) == len(theirs), (measured, cells[2])
         for value, figure in zip(ours, theirs):
-            if float(figure) < ROUNDING and float(value) < ROUNDING:
+            if abs(float(figure)) < ROUNDING and abs(float(value)) < ROUNDING:
                 continue                        # rounding level: platform-dependent digits
             _readme.assert_as_printed(float(value), figure, claim.id)
+
+
+def test_report_summary_explains_the_disagreement_with_this_runs_figures(results):
+    text = _readme.sentence("The one disagreement is", "docs/report_summary.md")
+    assert f"rounding, < {ROUNDING:g}" in text
+    assert f"The threshold ({sc.COUETTE_EXACT_TOL:g})" in text
+    figures = _readme.after("E_k drifts by ", text, 3)
+    for h, figure in ((0.1, figures[0]), (0.05, figures[2])):
+        worst = max(max(abs(d) for d in results[sc.channel_case("couette", w, h, 1.0).key]["dev"])
+                    for w in ("gp-asm", "takeda"))
+        _readme.assert_as_printed(worst, figure, f"gaussian3 Couette drift by t = 1, h = {h:g}")
 
 
 def test_the_solver_claims_are_the_quick_reports():

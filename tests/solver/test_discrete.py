@@ -107,6 +107,9 @@ def test_ffp_equals_gp_u0m_on_the_unsheared_lattice_and_differs_when_sheared():
     _, ffp_s = discrete_laplacian("couette", "ffp", "mvt", "gaussian3", H, 0.5, row_shift=shear)
     diff = np.abs(ffp_s - u0m_s).max()
     assert 3e-5 < diff / np.abs(u0m).max() < 1e-2     # measured 1.25e-4: the ghosts move, FFP rows do not
+    import _readme
+    (printed,) = _readme.after("differs by ", _readme.sentence("FFP equals GP-U0M on the unsheared lattice"))
+    _readme.assert_as_printed(diff / np.abs(u0m).max(), printed, "FFP - GP-U0M on the sheared lattice")
 
 
 def test_gp_asm_couette_exactness_is_lost_on_a_sheared_lattice_with_gaussian3_only():

@@ -129,6 +129,74 @@ def test_finer_spacing_at_fixed_h_shrinks_the_operator_bias_not_the_u0m_wall_los
         assert fine["dev"][3.0] == pytest.approx(coarse["dev"][3.0], rel=0.2)
 
 
+# --- the README's table "The energy-deviation ladder", at the digits it prints ---------------
+
+README_HS = FULL                        # the table's columns
+README_TAU = {"Poiseuille": 3.0, "Couette": 0.1}
+
+
+def _readme_ladder_rows():
+    import _readme
+    rows = []
+    for scene in README_TAU:
+        for wall in WALLS:
+            for op in OPERATORS:
+                try:
+                    cells = _readme.row((scene, wall, op))
+                except AssertionError:
+                    continue
+                rows.append((scene, wall, op, cells[3:3 + len(README_HS)], cells[-1]))
+    return rows
+
+
+def _check_readme_table(data, hs):
+    import _readme
+    rows = _readme_ladder_rows()
+    assert len(rows) == 9, rows
+    for scene, wall, op, figures, orders_cell in rows:
+        for h, figure in zip(README_HS, figures):
+            if h in hs:
+                dev = data[scene.lower(), wall, op, h]["dev"][README_TAU[scene]]
+                _readme.assert_as_printed(dev, figure, f"{scene} {wall} {op} h = {h:g}")
+        if hs == FULL and scene == "Poiseuille" and "," in orders_cell:
+            dev = [data[scene.lower(), wall, op, h]["dev"][3.0] for h in hs]
+            for value, figure in zip(apparent_orders(hs, dev), _readme.printed(orders_cell)):
+                _readme.assert_as_printed(value, figure, f"apparent order {scene} {wall} {op}")
+
+
+def _check_readme_ratios(data, hs):
+    import _readme
+    text = _readme.sentence("The raw U0M/ASM ratio (MVT) is")
+    figures = _readme.after("The raw U0M/ASM ratio (MVT) is ", text, len(README_HS))
+    for h, figure in zip(README_HS, figures):
+        if h in hs:
+            ratio = data["poiseuille", "gp-u0m", "mvt", h]["dev"][3.0] / \
+                data["poiseuille", "gp-asm", "mvt", h]["dev"][3.0]
+            _readme.assert_as_printed(ratio, figure, f"U0M/ASM ratio at h = {h:g}")
+    ffp = max(abs(data["poiseuille", "ffp", "mvt", h]["dev"][3.0]
+                  / data["poiseuille", "gp-u0m", "mvt", h]["dev"][3.0] - 1) for h in hs)
+    bound = float(_readme.after("FFP equals GP-U0M to ", _readme.sentence("FFP equals GP-U0M to"))[0])
+    assert ffp <= bound, f"FFP vs GP-U0M on Poiseuille: {ffp:.2e} relative, README: {bound:g}"
+
+
+def test_readme_ladder_table_at_the_ci_ladder(quick):
+    """The README's columns h = 0.1, 0.05, 0.025 (CI); ``-m slow`` checks every column."""
+    _check_readme_table(quick, QUICK)
+    _check_readme_ratios(quick, QUICK)
+
+
+@pytest.mark.slow
+def test_readme_ladder_table_full(full):
+    _check_readme_table(full, FULL)
+    _check_readme_ratios(full, FULL)
+    import _readme
+    floor = float(_readme.after("stops converging at ≈ ",
+                                _readme.sentence("stops converging at ≈"))[0])
+    for wall in ("gp-asm", "takeda"):
+        fine = [full["poiseuille", wall, "mcgvt", h]["dev"][3.0] for h in FULL if h <= 0.04]
+        assert all(abs(d / floor - 1) < 0.15 for d in fine), (wall, fine)
+
+
 def main(argv):
     hs = FULL if "full" in argv else QUICK
     print(f"{'scene':10s} {'wall':7s} {'op':6s} {'h':>6s} " + " ".join(f"dev@{t:<5g}" for t in TAUS)

@@ -49,3 +49,16 @@ def test_bound_is_sharp(wall):
         assert "step" in str(err) and "particle" in str(err)
     else:
         assert np.abs(r.deviation).max() > 1.0
+
+
+def test_readme_stability_bounds():
+    """The bounds the README prints (gaussian3, dx/h = 0.5, h = 0.1), at its digits."""
+    import _readme
+    text = _readme.sentence("is refused.", "README.md")
+    figures = {("gp-asm", "mvt"): _readme.after("x-modes included: ", text)[0],
+               ("gp-asm", "mcgvt"): _readme.after("dx/h = 0.5, ", text)[0],
+               ("takeda", "mvt"): _readme.after("lower for Takeda: ", text, 2)[0],
+               ("takeda", "mcgvt"): _readme.after("lower for Takeda: ", text, 2)[1]}
+    for (wall, op), figure in figures.items():
+        got = stability_bound(Channel(wall, op, "gaussian3", H, 0.5)).dt_factor_max
+        _readme.assert_as_printed(got, figure, f"stability bound {wall}/{op}")

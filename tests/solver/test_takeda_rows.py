@@ -52,3 +52,26 @@ def test_integral_option_on_a_linear_field_of_the_lattice(op):
         assert abs(worst[r, 0.05] / worst[r, 0.1] - 1) < 1e-6
     assert worst[0.25, 0.1] < 0.7 * worst[0.5, 0.1]
     assert 1e-3 < worst[0.5, 0.1] < 0.05
+
+
+def test_readme_integral_option_first_row_value():
+    """The README: h·L at the first row (MVT, dx/h = 0.5) and the Couette drift it causes."""
+    import _readme
+    from sphverify import simulate
+    from sphverify.scenes import CouetteScene
+    from sphverify.solver.stability import _table_blocks
+
+    text = _readme.sentence("takeda=\"integral\"", "README.md")
+    (first_row,) = _readme.after("h·L = ", text)
+    for h in (0.1, 0.05):
+        ch = Channel("takeda", "mvt", "gaussian3", h, 0.5, L=1.0, B=1.0)
+        mat = next(iter(_table_blocks(ch)))[1]
+        y = ch.lattice.y_rows
+        bottom, _ = takeda_row_coefficients(ch)
+        hL = h * (mat @ y - mat.sum(axis=1) * y + bottom * y)[0]
+        _readme.assert_as_printed(abs(hL), first_row, f"integral option, h·L at the first row, h = {h:g}")
+    drift = _readme.after("Couette drifts by ", text, 2)
+    nu = CouetteScene().nu
+    for h, figure in zip((0.1, 0.05), drift):
+        r = simulate("couette", "takeda", "mvt", h=h, t_end=0.3 / nu, takeda="integral")
+        _readme.assert_as_printed(float(np.abs(r.deviation).max()), figure, f"Couette drift, h = {h:g}")
