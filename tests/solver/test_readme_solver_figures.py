@@ -31,7 +31,7 @@ def poiseuille():
     for wall in ("gp-asm", "gp-u0m", "takeda"):
         for h in LADDER:
             r = simulate("poiseuille", wall, "mvt", h=h, t_end=0.3 / P.nu)
-            out[wall, h] = (r.deviation[-1], r.profile_error_linf / P.U0)
+            out[wall, h] = (r.deviation[-1], r.profile_error_linf / P.U0, r.bulk_bias)
     return out
 
 
@@ -88,11 +88,18 @@ def test_poiseuille_figures(poiseuille):
     for wall, figures in (("gp-asm", asm), ("gp-u0m", u0m)):
         for h, figure in zip(LADDER, figures):
             _readme.assert_as_printed(poiseuille[wall, h][0], figure, f"Poiseuille {wall} h = {h:g}")
-    orders = {"gp-asm": _readme.after("(order ≈ ", text)[0],
-              "gp-u0m": _readme.after("(order ≈ ", text.split("U0M ", 1)[1])[0]}
-    for wall, figure in orders.items():
-        for p in _orders([poiseuille[wall, h][0] for h in LADDER]):
-            _readme.assert_as_printed(p, figure, f"order of {wall}")
+    # ASM: order 2 of the wall part, once the h-independent part -2 beta (the operator's bulk bias
+    # at fixed dx/h, test_ladder.py's derivation) is taken off; U0M: order 1 as it is
+    (asm_order,) = _readme.after("(order ≈ ", text)
+    bias2 = [-2 * poiseuille["gp-asm", h][2] for h in LADDER]
+    _readme.assert_as_printed(max(bias2), _readme.after("2|β| = ", text)[0], "2|β|")
+    asm_orders = _orders([poiseuille["gp-asm", h][0] - b for h, b in zip(LADDER, bias2)])
+    for p, figure in zip(asm_orders, _readme.after("is taken off: ", text, 2), strict=True):
+        _readme.assert_as_printed(p, figure, "order of the ASM wall part")
+        _readme.assert_as_printed(p, asm_order, "order of the ASM wall part")
+    (u0m_order,) = _readme.after("(order ≈ ", text.split("U0M ", 1)[1])
+    for p in _orders([poiseuille["gp-u0m", h][0] for h in LADDER]):
+        _readme.assert_as_printed(p, u0m_order, "order of U0M")
     ratios = _readme.after("The U0M/ASM ratio is ", text, 3)
     for h, figure in zip(LADDER, ratios):
         _readme.assert_as_printed(poiseuille["gp-u0m", h][0] / poiseuille["gp-asm", h][0], figure,
