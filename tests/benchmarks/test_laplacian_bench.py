@@ -2,7 +2,8 @@
 
 Targets (issue 2): under 10 ms per profile for the Gaussian, under 200 ms for
 compact kernels, after numba warm-up. Each benchmark stores the error of what it
-timed against the closed-form quadratic profile (Gaussian) or the bulk value.
+timed against a different method (``polar``, which uses no closed form: for the Gaussian
+``auto`` is the closed form) and, beyond the kernel's support, against the exact value.
 """
 import numpy as np
 import pytest
@@ -19,17 +20,18 @@ Y = np.linspace(0.0, 4.0 * H, 256)
 @pytest.mark.parametrize("op", ["mvt", "mcgvt"])
 @pytest.mark.parametrize("wall", WALLS)
 def test_profile_256(benchmark, wall, op, kernel, method):
-    if kernel != "gaussian" and method == "auto":
-        pytest.skip("auto is gauss for compact kernels")
     run = lambda: sphverify.laplacian("quadratic", wall, op, kernel, H, Y, method=method)
     run()  # numba warm-up
     out = benchmark.pedantic(run, rounds=20, iterations=1, warmup_rounds=2)
-    if kernel == "gaussian":
-        ref = sphverify.laplacian("quadratic", wall, op, kernel, H, Y, method="closed")
-        benchmark.extra_info["max_abs_error_vs_closed"] = float(np.max(np.abs(out - ref)))
-    far = Y >= 2.0 * H
-    benchmark.extra_info["max_bulk_error"] = float(np.max(np.abs(out[far] - 1.0))) if kernel != "gaussian" else None
     assert np.all(np.isfinite(out))
+    # the error of what was timed, against a different method (polar quadrature about the point,
+    # no closed form) and, beyond the support, against the exact f'' = 1
+    ref = sphverify.laplacian("quadratic", wall, op, kernel, H, Y, method="polar", tol=1e-13)
+    far = Y >= sphverify.KERNELS.resolve(kernel).support * H
+    err = float(np.max(np.abs(out - ref)))
+    benchmark.extra_info.update(method=method, kernel=kernel, error=err, error_vs="polar, tol 1e-13",
+                                max_bulk_error=float(np.max(np.abs(out[far] - 1.0))) if far.any() else None)
+    assert err < 1e-9
 
 
 # ---------------------------------------------------------------- work-precision (issue 5)

@@ -3,7 +3,10 @@
 MVT / gaussian3, walls gp-asm and gp-u0m, Couette and Poiseuille from the steady profile to
 nu t / B^2 = 0.1 (8,000 steps at h = 0.01). Also a script that prints the table::
 
-    python tests/solver/test_ladder_fine.py [couette] [poiseuille]   # ~20 min serial for both
+    python tests/solver/ladder_fine.py [couette] [poiseuille]
+
+Not collected by pytest (a script); tests/solver/test_ladder.py::test_fine_ladder_script_to_h_001
+(slow) runs its cases and checks their orders.
 
 Peak memory is the process's maximum resident set (``resource.getrusage``, which sees numba's
 allocations too) and the peak of the Python/numpy allocations (``tracemalloc``) during each run.

@@ -98,3 +98,21 @@ def test_start_up_profile_error_converges_at_the_wall_models_order(scene, wall, 
         errs.append(r.profile_error_linf / scale)
     p = math.log(errs[0] / errs[1]) / math.log(2.0)
     assert order - 0.35 < p < order + 0.35, (errs, p)
+
+
+@pytest.mark.slow
+def test_fine_ladder_script_to_h_001():
+    # tests/solver/ladder_fine.py (a script: time and memory of the runs to h = 0.01) is exercised
+    # here: U0M loses/gains energy at first order down to h = 0.01, ASM stays at the kernel-cut
+    # level on Couette and converges on Poiseuille
+    import ladder_fine
+
+    runs = {(s, w, h): ladder_fine.run_case(s, w, h) for s, w in ladder_fine.CASES for h in ladder_fine.LADDER}
+    hs = ladder_fine.LADDER
+    for scene in ("couette", "poiseuille"):
+        u0m = [abs(runs[scene, "gp-u0m", h]["deviation"]) for h in hs]
+        p = [math.log(u0m[i] / u0m[i + 1]) / math.log(hs[i] / hs[i + 1]) for i in range(len(hs) - 1)]
+        assert all(0.75 < q < 1.3 for q in p), (scene, u0m, p)
+    assert all(abs(runs["couette", "gp-asm", h]["deviation"]) < 1e-5 for h in hs)
+    asm = [abs(runs["poiseuille", "gp-asm", h]["profile_error"]) for h in hs]
+    assert asm[0] > asm[1] > asm[2], asm
