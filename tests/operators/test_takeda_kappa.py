@@ -34,31 +34,66 @@ def _scale(op, kern, h=1.0):
 
 
 # --------------------------------------------------------------------------- mpmath, 2D Cartesian
+# The kernels' own formulas, written here (not sphverify's functions): shape w(q), its w'(q)/q
+# derived by hand, support R and the points where a piece changes. sigma_2 = 1/(2 pi int w q dq).
+def _cubic(q):
+    return 1 - 1.5 * q**2 + 0.75 * q**3 if q < 1 else 0.25 * (2 - q)**3 if q < 2 else 0
+
+
+def _cubic_d(q):
+    return -3 + 2.25 * q if q < 1 else -0.75 * (2 - q)**2 / q if q < 2 else 0
+
+
+def _quintic(q):
+    return sum(c * (b - q)**5 for c, b in ((1, 3), (-6, 2), (15, 1)) if q < b)
+
+
+def _quintic_d(q):
+    return sum(-5 * c * (b - q)**4 for c, b in ((1, 3), (-6, 2), (15, 1)) if q < b) / q
+
+
+_OWN_KERNELS = {   # id: (w, w'/q, R, breakpoints)
+    "gaussian": (lambda q: mp.exp(-q * q), lambda q: -2 * mp.exp(-q * q), math.inf, ()),
+    "gaussian3": (lambda q: mp.exp(-q * q) - mp.exp(-9), lambda q: -2 * mp.exp(-q * q), 3.0, ()),  # shifted
+    "wendland-c2": (lambda q: (1 - q / 2)**4 * (2 * q + 1), lambda q: -5 * (1 - q / 2)**3, 2.0, ()),
+    "wendland-c4": (lambda q: (1 - q / 2)**6 * (8.75 * q * q + 9 * q + 3),
+                    lambda q: -7 * (1 - q / 2)**5 * (5 * q + 2), 2.0, ()),
+    "cubic-spline": (_cubic, _cubic_d, 2.0, (1.0,)),
+    "quintic-spline": (_quintic, _quintic_d, 3.0, (1.0, 2.0)),
+}
+_OWN_PREFACTOR = {"mvt": 2, "mcgvt": 8}      # c = 2 (MVT), 2(d + 2) in 2D (MCGVT)
+
+
+def test_own_kernel_table_is_every_kernel():
+    assert set(_OWN_KERNELS) == set(KERNEL_IDS)
+
+
 def _mp_reference(op, kern, a, dps=15):
     r"""kappa(a) at h = 1 as the iterated Cartesian integral over the half-plane beyond the wall.
 
     eta = d + |y'| is the depth of the source below the particle, 1 + |y'|/d = eta/a;
-    the x'-integral is split where the kernel changes piece, both are tanh-sinh.
+    the x'-integral is split where the kernel changes piece, both are tanh-sinh. Kernel, norm
+    and prefactor from the formulas above, not from sphverify.
     """
-    op = sphverify.OPERATORS.resolve(op)
-    kern = sphverify.KERNELS.resolve(kern)
-    dwq = kern._dw_over_q           # the kernel's own w'(q)/q, in double precision
-    mcgvt = op.id == "mcgvt"
-    R = kern.support
+    w, dwq, R, breakpoints = _OWN_KERNELS[kern]
+    mcgvt = op == "mcgvt"
     with mp.workdps(dps):
+        edges = [0, *breakpoints, mp.inf if math.isinf(R) else R]
+        sigma = 1 / (2 * mp.pi * mp.quad(lambda q: w(q) * q, edges))
+
         def inner(eta):
             def f(x):
                 g = x * x / (x * x + eta * eta) if mcgvt else 1
-                return g * dwq(float(mp.sqrt(x * x + eta * eta)))
+                return g * dwq(mp.sqrt(x * x + eta * eta))
             if math.isinf(R):
                 xs = [0, mp.inf]
             else:
                 xs = sorted([mp.mpf(0), mp.sqrt(R * R - eta * eta)]
-                            + [mp.sqrt(b * b - eta * eta) for b in kern.breakpoints if b > eta])
+                            + [mp.sqrt(b * b - eta * eta) for b in breakpoints if b > eta])
             return 2 * (eta / a) * mp.quad(f, xs)
-        etas = ([mp.mpf(a)] + [mp.mpf(b) for b in kern.breakpoints if b > a]
+        etas = ([mp.mpf(a)] + [mp.mpf(b) for b in breakpoints if b > a]
                 + [mp.inf if math.isinf(R) else mp.mpf(R)])
-        return op.prefactor(2) * kern.norm(2) * float(mp.quad(inner, etas))
+        return float(_OWN_PREFACTOR[op] * sigma * mp.quad(inner, etas))
 
 
 @pytest.mark.parametrize("op", OPS)
