@@ -228,3 +228,38 @@ def test_couette_from_rest_matches_the_start_up_series(wall, bounds):
     errs.append(r.profile_error_linf)
     assert all(e < b for e, b in zip(errs, bounds)), errs
     assert r.wall_shear_exact == pytest.approx(s.wall_shear(r.times[-1]), rel=1e-14)
+
+
+def _start_up_series(scene, y, t, terms=400):
+    """u(y, t) and (nu u_y(0), nu u_y(B)) from rest, as sine series written here (not the scene's).
+
+    Couette (top wall at U, bottom at rest): u = U y/B + sum 2U (-1)^n/(n pi) sin(n pi y/B) e^(-n^2 pi^2 nu t/B^2).
+    Poiseuille (body force G): u = G y (B - y)/(2 nu) - sum_{n odd} 4 G B^2/(nu pi^3 n^3) sin(n pi y/B) e^(...).
+    """
+    B, nu = scene.B, scene.nu
+    n = np.arange(1, terms + 1)[:, None]
+    decay = np.exp(-(n * np.pi / B) ** 2 * nu * t)
+    k = n * np.pi / B
+    if isinstance(scene, CouetteScene):
+        U = scene.U_top
+        a = 2 * U * (-1.0) ** n / (n * np.pi) * decay
+        u = U * y / B + np.sum(a * np.sin(k * y), axis=0)
+        slope = U / B + np.sum(a * k * np.cos(k * np.array([0.0, B])), axis=0)
+    else:
+        G = scene.G
+        a = np.where(n % 2 == 1, -4 * G * B * B / (nu * np.pi**3 * n**3), 0.0) * decay
+        u = G * y * (B - y) / (2 * nu) + np.sum(a * np.sin(k * y), axis=0)
+        slope = G * (B - 2 * np.array([0.0, B])) / (2 * nu) + np.sum(a * k * np.cos(k * np.array([0.0, B])), axis=0)
+    return u, tuple(nu * slope)
+
+
+@pytest.mark.parametrize("scene", [COUETTE, POISEUILLE], ids=["couette", "poiseuille"])
+@pytest.mark.parametrize("start, tau", [("rest", 0.05), ("rest", 0.3), ("steady", 0.1)])
+def test_u_exact_and_wall_shear_exact_are_the_closed_forms(scene, start, tau):
+    # independent of the scene's own velocity()/wall_shear(): series and steady profiles written above
+    r = simulate(scene, "gp-asm", "mvt", h=H, start=start, t_end=tau * scene.B**2 / scene.nu)
+    t = r.times[-1] if start == "rest" else np.inf
+    u, shear = _start_up_series(scene, r.y, t)
+    scale = max(np.abs(u).max(), 1e-300)
+    np.testing.assert_allclose(r.u_exact, u, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(r.wall_shear_exact, shear, rtol=1e-10, atol=1e-12 * scene.nu * scale)
