@@ -18,9 +18,13 @@ Y = np.linspace(0.0, 4.0 * H, 41)
 
 
 def _reference(field, wall, op, kid, Uw):
-    # a much higher order than any calibrated one, and the closed form where it exists
-    if kid == "gaussian" and field.is_polynomial:
-        return sphverify.laplacian(field, wall, op, kid, H, Y, Uw, method="closed")
+    # the Gaussian: the polar quadrature about the point (a different method from `auto`, which is
+    # the closed form for polynomial fields and the line quadrature otherwise; measured within
+    # 1e-14 of the scale here); other kernels: the line quadrature at a much higher order than any
+    # calibrated one (the same method: a convergence check, the mpmath reference is in
+    # test_reference.py)
+    if kid == "gaussian":
+        return sphverify.laplacian(field, wall, op, kid, H, Y, Uw, method="polar", tol=1e-14)
     return sphverify.laplacian(field, wall, op, kid, H, Y, Uw, method="gauss", order=48, tol=1e-15)
 
 

@@ -88,7 +88,9 @@ def test_quadratic_converges_to_one_away_from_the_wall(wall, kid, op):
 
 
 @pytest.mark.parametrize("kid", KERNEL_IDS)
-def test_ffp_equals_gp_u0m_at_the_continuous_level(kid):
+def test_ffp_equals_gp_u0m_at_the_continuous_level_consistency(kid):
+    # a consistency check: both fill the wall side with Uw by construction. Where they differ (the
+    # sheared lattice) they are compared in tests/solver/test_discrete.py
     h = 0.05
     y = np.linspace(0, 3 * h, 13)
     for field in ("linear", "quadratic", "sine"):
