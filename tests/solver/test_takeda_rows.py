@@ -46,12 +46,14 @@ def test_integral_option_on_a_linear_field_of_the_lattice(op):
             exact = (mat @ y)[near]
             integral = (mat @ y - disc * y + bottom * y)[near]
             assert np.max(np.abs(exact)) < 1e-12 / h
-            assert np.allclose(h * integral, (h * y * (bottom - disc))[near], rtol=0, atol=1e-12)
+            # (integral = y (kappa - kappa_disc) follows from exact = 0 by construction: not asserted.
+            # kappa is checked against mpmath with its own kernel formulas in test_takeda_kappa.py,
+            # kappa_disc -> kappa there too; the README's h·L = 0.020 below, at its digits)
             worst[r, h] = np.max(np.abs(h * integral))
     for r in (0.5, 0.25):
         assert abs(worst[r, 0.05] / worst[r, 0.1] - 1) < 1e-6
     assert worst[0.25, 0.1] < 0.7 * worst[0.5, 0.1]
-    assert 1e-3 < worst[0.5, 0.1] < 0.05
+    assert 1e-3 < worst[0.5, 0.1] < 0.05      # the printed value: test_readme_integral_option_first_row_value
 
 
 def test_readme_integral_option_first_row_value():
