@@ -12,27 +12,18 @@ import numpy as np
 import pytest
 
 import _readme
+from test_ladder import poiseuille_ladder as poiseuille  # noqa: F401  (the fixture: dev, bias, profile error)
 from sphverify import simulate
-from sphverify.scenes import CouetteScene, PoiseuilleScene
+from sphverify.scenes import CouetteScene
 from sphverify.solver.discrete import Channel
 from sphverify.solver.stability import bulk_laplacian_of_quadratic
 
 LADDER = (0.1, 0.05, 0.025)
-P, C = PoiseuilleScene(), CouetteScene()
+C = CouetteScene()
 
 
 def _bullet(title):
     return _readme.sentence(f"**{title}**")
-
-
-@pytest.fixture(scope="module")
-def poiseuille():
-    out = {}
-    for wall in ("gp-asm", "gp-u0m", "takeda"):
-        for h in LADDER:
-            r = simulate("poiseuille", wall, "mvt", h=h, t_end=0.3 / P.nu)
-            out[wall, h] = (r.deviation[-1], r.profile_error_linf / P.U0, r.bulk_bias)
-    return out
 
 
 def _orders(values):
@@ -91,7 +82,7 @@ def test_poiseuille_figures(poiseuille):
     # ASM: order 2 of the wall part, once the h-independent part -2 beta (the operator's bulk bias
     # at fixed dx/h, test_ladder.py's derivation) is taken off; U0M: order 1 as it is
     (asm_order,) = _readme.after("(order ≈ ", text)
-    bias2 = [-2 * poiseuille["gp-asm", h][2] for h in LADDER]
+    bias2 = [-2 * poiseuille["gp-asm", h][1] for h in LADDER]
     _readme.assert_as_printed(max(bias2), _readme.after("2|β| = ", text)[0], "2|β|")
     asm_orders = _orders([poiseuille["gp-asm", h][0] - b for h, b in zip(LADDER, bias2)])
     for p, figure in zip(asm_orders, _readme.after("is taken off: ", text, 2), strict=True):
@@ -115,4 +106,4 @@ def test_takeda_on_poiseuille_figures(poiseuille):
         t, a = poiseuille["takeda", h][0], poiseuille["gp-asm", h][0]
         assert abs(t / a - 1) <= within and abs(t) <= abs(a), (h, t, a)   # "and slightly better"
         _readme.assert_as_printed(t, energy[i], f"Takeda energy deviation h = {h:g}")
-        _readme.assert_as_printed(poiseuille["takeda", h][1], profile[i], f"Takeda profile h = {h:g}")
+        _readme.assert_as_printed(poiseuille["takeda", h][2], profile[i], f"Takeda profile h = {h:g}")
