@@ -246,7 +246,8 @@ def missing_tests(items=None):
 
 
 def _where(s):
-    return f"{s.path}:{s.line} [{s.section}]\n    {s.text[:300]}\n    figures: {', '.join(s.measured)}"
+    note = f"\n    {s.kind}: {s.note}" if s.note else ""
+    return f"{s.path}:{s.line} [{s.section}]\n    {s.text[:300]}\n    figures: {', '.join(s.measured)}{note}"
 
 
 def test_every_measured_figure_in_readme_and_docs_names_its_test():
