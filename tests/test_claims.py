@@ -37,7 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCUMENTS = ("README.md", "docs/*.md")
 
 # Unchecked figures still marked <!-- unchecked -->; lower it when you add a check.
-UNCHECKED_BUDGET = 6
+UNCHECKED_BUDGET = 5
 
 # Sections other helpers were writing while the scheme went in (issue 14): the lead marks them
 # after merging and removes the entry. (file, heading text as written, without the #s)

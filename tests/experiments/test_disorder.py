@@ -296,3 +296,38 @@ def test_committed_studies_read_back_exactly(name, study):
     assert d.as_dict() == raw
     assert [list(r.as_dict()) for r in d.rows] == [list(r) for r in raw["rows"]]
     assert [list(p.as_dict()) for p in d.poiseuille] == [list(p) for p in raw["poiseuille"]]
+
+
+def test_readme_disorder_figures_are_the_committed_study():
+    """The README's disorder bullet prints what docs/results/disorder_full.json holds (the full
+    study, rerun under -m slow by test_full_disorder_study_claims), at its digits."""
+    import collections
+    import json
+    import re
+
+    import _readme
+
+    text = _readme.sentence("**Disorder**")
+    data = json.loads((_readme.ROOT / "docs" / "results" / "disorder_full.json").read_text())
+    lattice = [r for r in data["rows"] if r["arrangement"] == "lattice" and r["dx_over_h"] == 0.5
+               and r["eps"] is not None and r["field"] == "linear"]
+    ratio = [r["ratio_wall_bulk_l2"] for r in lattice if r["wall"] in ("gp-asm", "takeda") and r["eps"] > 0]
+    lo, hi = re.search(r"\(ratio ([\d.]+)–([\d.]+)\)", text).groups()
+    _readme.assert_as_printed(min(ratio), lo, "ASM/Takeda wall/bulk, lowest")
+    _readme.assert_as_printed(max(ratio), hi, "ASM/Takeda wall/bulk, highest")
+    for op, name in (("mvt", "MVT"), ("mcgvt", "MCGVT")):
+        hrms = [data["meta"]["h"] * r["error_wall_l2_mean"] for r in lattice
+                if r["wall"] == "gp-u0m" and r["operator"] == op]
+        lo, hi = re.search(rf"([\d.]+)–([\d.]+) with {name}", text).groups()
+        _readme.assert_as_printed(min(hrms), lo, f"U0M h·rms, {op}, lowest")
+        _readme.assert_as_printed(max(hrms), hi, f"U0M h·rms, {op}, highest")
+    dev = collections.defaultdict(dict)
+    for r in data["poiseuille"]:
+        if r["arrangement"] == "lattice" and r["dx_over_h"] == 0.5 and r["eps"] is not None and r["eps"] <= 0.5:
+            dev[r["operator"], r["eps"]][r["wall"]] = r["ek_deviation_mean"]
+    ratios = {op: [abs(v["gp-u0m"] / v["gp-asm"]) for (o, _), v in dev.items() if o == op] for op in ("mvt", "mcgvt")}
+    (at_least,) = _readme.after("ratio stays ≥ ", text)
+    assert min(ratios["mvt"]) >= float(at_least)
+    (about,) = _readme.after("(MVT) and ≈ ", text)
+    for r in ratios["mcgvt"]:
+        _readme.assert_as_printed(r, about, "MCGVT U0M/ASM ratio")
