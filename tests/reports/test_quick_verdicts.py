@@ -113,7 +113,7 @@ def test_report_summary_prints_the_thresholds_and_measured_column_of_this_run(ou
 def test_report_summary_explains_the_disagreement_with_this_runs_figures(results):
     text = _readme.sentence("The one disagreement is", "docs/report_summary.md")
     assert f"rounding, < {ROUNDING:g}" in text
-    assert f"The threshold ({sc.COUETTE_EXACT_TOL:g})" in text
+    assert float(_readme.after("The threshold (", text)[0]) == sc.COUETTE_EXACT_TOL
     figures = _readme.after("E_k drifts by ", text, 3)
     for h, figure in ((0.1, figures[0]), (0.05, figures[2])):
         worst = max(max(abs(d) for d in results[sc.channel_case("couette", w, h, 1.0).key]["dev"])
