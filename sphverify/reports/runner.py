@@ -20,6 +20,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+from ..solver._threads import set_worker_threads, worker_threads
 from . import cases as _cases
 from .claims import CaseFailed, NotRun
 from .store import ResultStore
@@ -139,7 +140,8 @@ def run_cases(cases, store: ResultStore, *, jobs: int = 1, scheduler=None, force
     jobs : int
         1: in this process. > 1: a process pool of that size (``spawn`` context:
         numba's compiled state and threads do not survive ``fork`` reliably; each
-        worker pays its own JIT compilation on its first case).
+        worker pays its own JIT compilation on its first case). Each worker's parallel
+        loops get cores // workers threads (at least 1), so the pool never oversubscribes.
     scheduler : str or distributed.Client, optional
         Address of a dask.distributed scheduler (or a client); overrides `jobs`.
     force : bool
@@ -209,7 +211,9 @@ def _collect(done, finish, summary, bar):
 
 def _run_pool(pending, jobs, finish, summary, bar):
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(pending)), mp_context=context)
+    workers = min(jobs, len(pending))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=set_worker_threads,
+                               initargs=(worker_threads(workers),))
     try:
         futures = {pool.submit(_cases.compute_case, c): c for c in pending}
         _collect(((futures[f], f.result) for f in as_completed(futures)), finish, summary, bar)

@@ -11,8 +11,8 @@ from collections import namedtuple
 import numpy as np
 
 __all__ = ["PairModel", "ChannelGeometry", "WallState", "FixedParticles", "Neighbours", "Plan",
-           "TimeStep", "StopRule", "PairList", "STATS", "pair_model", "channel_geometry", "wall_state",
-           "fixed_particles", "time_step", "stop_rule", "new_stats"]
+           "TimeStep", "StopRule", "PairList", "Tile", "WallTile", "STATS", "pair_model", "channel_geometry",
+           "wall_state", "fixed_particles", "time_step", "stop_rule", "new_stats"]
 
 #: What the pair weight of one operator and kernel needs: the private codes, the smoothing length,
 #: ``scale`` = sigma_2 / h^4 (the factor of (1/r) dW/dr), the operator's ``prefactor`` c, the
@@ -42,6 +42,15 @@ FixedParticles = namedtuple("FixedParticles", ["x", "y", "kind"])
 Neighbours = namedtuple("Neighbours", ["fluid_source", "fluid_shift", "fluid_start", "fluid_y", "wall_parent",
                                        "wall_shift", "wall_start", "wall_y", "wall_depth", "wall_kind", "ncx",
                                        "ncy", "source_parent", "source_kind", "source_y"])
+
+#: One cell's fluid candidates in ``_viscous_jit.laplacian_halved`` (contiguous copies): x, y, u of
+#: each buffered source, ``acc`` the pair terms subtracted from it, ``at`` its extended position
+#: (where ``acc`` goes back to).
+Tile = namedtuple("Tile", ["x", "y", "u", "acc", "at"])
+
+#: One cell's wall candidates in ``_viscous_jit.laplacian_halved``: x, y, stored u, depth beyond the
+#: wall ``d`` and ``kind`` (BOTTOM, TOP) of each buffered wall source.
+WallTile = namedtuple("WallTile", ["x", "y", "u", "d", "kind"])
 
 #: The parts ``_step_jit.run_plan`` runs: the far-wall skip (``far_walls``: particles whose support
 #: reaches no wall skip the wall loop), the body-force add, the fluid and FFP position updates (bools),

@@ -19,14 +19,21 @@ separation r_a - r_b, periodic image included); every sum below runs over that
 list, so the Laplacian, its matrix, the kernel sums and the neighbour counts
 use one and the same set of pairs. The list is one-sided (each fluid pair
 appears twice): these are measurement loops, not the time-stepping hot path.
+
+The loops over fluid particles run in parallel (``parallel=True``, ``prange``; the threading
+layer is ``_threads.THREADING_LAYER``): each iteration writes only its own particle's
+entries, so the results are the same bits for every thread count.
 """
 import math
 
 import numpy as np
+from numba import prange
+
 from .._jit import njit
 from ..kernels._jit import shape, shape_derivative_over_q
 from ._neighbours_jit import sort_into_cells, wrapped_cell
 from ._viscous_jit import pair_weight_of
+from ._threads import THREADING_LAYER  # noqa: F401  (sets numba's threading layer before any parallel run)
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
 
@@ -58,7 +65,7 @@ def _scan(a, sx, sy, order, cstart, xmin, ymin, wx, wy, ncx, ncy, L, r2_open, fi
     return j
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", parallel=True)
 def neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, ncx, ncy, L, r2_open):
     """Pairs (a, b) with fluid a < nf, any source b != a and r_ab^2 < r2_open.
 
@@ -70,27 +77,30 @@ def neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, ncx, ncy, L, r2_open):
     ``(dxs[k], dys[k]) = r_a - r_b`` (the periodic image within reach).
     """
     order, cstart = sort_into_cells(sx, sy, xmin, ymin, wx, wy, ncx, ncy)
-    start = np.zeros(nf + 1, dtype=np.int64)
+    count = np.zeros(nf, dtype=np.int64)
     none_i = np.empty(0, dtype=np.int64)
     none_f = np.empty(0)
+    for a in prange(nf):
+        count[a] = _scan(a, sx, sy, order, cstart, xmin, ymin, wx, wy, ncx, ncy, L, r2_open, False, none_i, none_f,
+                         none_f, 0)
+    start = np.zeros(nf + 1, dtype=np.int64)
     for a in range(nf):
-        start[a + 1] = start[a] + _scan(a, sx, sy, order, cstart, xmin, ymin, wx, wy, ncx, ncy, L, r2_open,
-                                        False, none_i, none_f, none_f, 0)
+        start[a + 1] = start[a] + count[a]
     n = start[nf]
     nbr = np.empty(n, dtype=np.int64)
     dxs = np.empty(n)
     dys = np.empty(n)
-    for a in range(nf):
+    for a in prange(nf):
         _scan(a, sx, sy, order, cstart, xmin, ymin, wx, wy, ncx, ncy, L, r2_open, True, nbr, dxs, dys, start[a])
     return start, nbr, dxs, dys
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", parallel=True)
 def kernel_sums(nf, start, dxs, dys, kernel_code, h, wscale):
     r""":math:`\sum_b W(r_{ab}, h)` over the pair list plus the self term W(0, h); ``wscale`` = sigma_2 / h^2."""
     out = np.empty(nf)
     w0 = wscale * shape(kernel_code, 0.0)
-    for a in range(nf):
+    for a in prange(nf):
         s = 0.0
         for k in range(start[a], start[a + 1]):
             s += shape(kernel_code, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
@@ -103,7 +113,7 @@ def _wall_distance(kind_b, ya, B):
     return ya if kind_b == BOTTOM else B - ya
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", parallel=True)
 def laplacian_pairs(nf, fy, su, sd, kind, svol, pairs, B, pair, walls, out):
     """(L u)_a of every fluid particle over the pair list; ``su`` = fluid velocities, then the sources' stored ones.
 
@@ -112,7 +122,7 @@ def laplacian_pairs(nf, fy, su, sd, kind, svol, pairs, B, pair, walls, out):
     """
     start, nbr, dxs, dys = pairs.start, pairs.source, pairs.dx, pairs.dy
     c, wall_code, uw_bottom, uw_top = pair.prefactor, walls.wall_code, walls.uw_bottom, walls.uw_top
-    for a in range(nf):
+    for a in prange(nf):
         ua = su[a]
         ya = fy[a]
         acc = 0.0

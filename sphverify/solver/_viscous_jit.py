@@ -20,13 +20,15 @@ the rounding of their coordinates, consistent with the kernel's open support.
 import math
 
 import numpy as np
-from numba import uint64
+from numba import prange, uint64
 
 from .._jit import njit
 from ..kernels._jit import shape_derivative_over_q
 from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_over_q_sq
 from ..operators._jit import MVT, direction_weight
 from ._neighbours_jit import wrapped_cell
+from ._records import Tile, WallTile
+from ._threads import THREADING_LAYER  # noqa: F401  (sets numba's threading layer before any parallel run)
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
 #: Relative shrink of the squared support radius that decides the edge pairs.
@@ -248,8 +250,152 @@ def _padded(n):
 
 
 @njit(error_model="numpy")
+def _outside(v, lo, hi):
+    """Distance of v from the interval [lo, hi]: 0 inside (and for a NaN v, which must reach the sums)."""
+    return lo - v if v < lo else (v - hi if v > hi else 0.0)
+
+
+@njit(error_model="numpy")
+def cell_box(X, Y, p0, p1):
+    """``(x0, x1, y0, y1)``: the bounding box of the positions p0 .. p1 - 1; all of the plane if one is NaN.
+
+    Its edges are coordinates of the cell's particles, so for a particle a in it and any
+    source b, the rounded distance of b from the box is at most the rounded |r_a - r_b|
+    (rounding is monotonic): a source at distance >= r_open from the box meets none of them.
+    """
+    x0 = y0 = np.inf
+    x1 = y1 = -np.inf
+    for p in range(p0, p1):
+        x, y = X[p], Y[p]
+        if x != x or y != y:
+            return -np.inf, np.inf, -np.inf, np.inf
+        x0, x1, y0, y1 = min(x0, x), max(x1, x), min(y0, y), max(y1, y)
+    return x0, x1, y0, y1
+
+
+@njit(error_model="numpy")
+def near_box(x, y, box, r2_open):
+    """False only if (x, y) is at least the interaction radius from `box` (:func:`cell_box`)."""
+    ox = _outside(x, box[0], box[1])
+    oy = _outside(y, box[2], box[3])
+    return not ox * ox + oy * oy >= r2_open
+
+
+@njit(error_model="numpy")
+def _take_fluid(tile, n, X, Y, U, q0, q1, box, r2_open):
+    """Append the extended positions q0 .. q1 - 1 near `box` to the ``Tile`` from slot n; returns the count."""
+    for q in range(q0, q1):
+        x, y = X[q], Y[q]
+        tile.x[n], tile.y[n], tile.u[n], tile.at[n] = x, y, U[q], q
+        n += near_box(x, y, box, r2_open)           # branch-free: a far one is overwritten by the next
+    return n
+
+
+@njit(error_model="numpy")
+def _fluid_tile(tile, nbr, X, U, cy0, e, box, r2_open):
+    """Fill the ``Tile`` of cell (row cy0, extended column e); returns the number of sources in it.
+
+    First the cell's own particles (all, in order: a particle's candidates are the tile's
+    suffix after it), then, near the cell's `box`, the rest of row cy0 to column e + m and
+    the columns e - m .. e + m of the rows cy0 + 1 .. cy0 + m (m = STRIP_M).
+    """
+    Y, start, ne, m = nbr.fluid_y, nbr.fluid_start, nbr.ncx + 2 * STRIP_M, STRIP_M
+    row0 = cy0 * ne
+    p0, p1 = start[row0 + e], start[row0 + e + 1]
+    n = p1 - p0
+    tile.x[:n], tile.y[:n], tile.u[:n] = X[p0:p1], Y[p0:p1], U[p0:p1]
+    tile.at[:n] = np.arange(p0, p1)
+    n = _take_fluid(tile, n, X, Y, U, p1, start[row0 + e + m + 1], box, r2_open)
+    for cy in range(cy0 + 1, min(cy0 + m + 1, nbr.ncy)):
+        row = cy * ne
+        n = _take_fluid(tile, n, X, Y, U, start[row + e - m], start[row + e + m + 1], box, r2_open)
+    nbp = _padded(n)
+    tile.x[n:nbp] = _FAR
+    tile.y[n:nbp] = _FAR
+    tile.u[n:nbp] = 0.0
+    tile.acc[:nbp] = 0.0
+    return n
+
+
+@njit(error_model="numpy")
+def _wall_tile(wtile, nbr, WX, WU, cy0, e, box, r2_open):
+    """Fill the ``WallTile`` of cell (cy0, e) with the wall sources near `box` in columns e - m .. e + m of rows
+    cy0 - m .. cy0 + m; returns ``(their number padded to BLOCK_PAD, the number of sources looked at)``."""
+    WY, WD, WK, wstart, ne, m = nbr.wall_y, nbr.wall_depth, nbr.wall_kind, nbr.wall_start, nbr.ncx + 2 * STRIP_M, \
+        STRIP_M
+    n = 0
+    seen = 0
+    for cy in range(max(cy0 - m, 0), min(cy0 + m + 1, nbr.ncy)):
+        row = cy * ne
+        seen += wstart[row + e + m + 1] - wstart[row + e - m]
+        for q in range(wstart[row + e - m], wstart[row + e + m + 1]):
+            x, y = WX[q], WY[q]
+            wtile.x[n], wtile.y[n], wtile.u[n], wtile.d[n], wtile.kind[n] = x, y, WU[q], WD[q], WK[q]
+            n += near_box(x, y, box, r2_open)
+    nwp = _padded(n)
+    wtile.x[n:nwp] = _FAR
+    wtile.y[n:nwp] = _FAR
+    wtile.u[n:nwp] = 0.0
+    wtile.d[n:nwp] = 0.0
+    wtile.kind[n:nwp] = BOTTOM
+    return nwp, seen
+
+
+@njit(error_model="numpy")
+def _cell_row(cy0, nbr, X, U, WX, WU, geometry, pair, walls, skip_far_walls, acc_e, flux, work, nbuf, nwbuf):
+    """The pair sums of the cells of strip row cy0 of :func:`laplacian_halved`.
+
+    Adds into ``acc_e`` (extended positions of rows cy0 .. cy0 + STRIP_M only), ``flux``
+    (bottom, top wall terms, times c V) and ``work`` (its counters); allocates its own tiles
+    (``nbuf`` / ``nwbuf`` long), so that rows can run on different threads.
+    """
+    Y, start, ncx, ne = nbr.fluid_y, nbr.fluid_start, nbr.ncx, nbr.ncx + 2 * STRIP_M
+    B, cv = geometry.B, pair.prefactor * geometry.volume
+    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    eta2, r2_open = pair.eta2, pair.r2_open
+    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
+    inv_h2 = 1.0 / (h * h)
+    tile = Tile(np.empty(nbuf), np.empty(nbuf), np.empty(nbuf), np.empty(nbuf), np.empty(nbuf, dtype=np.int64))
+    wtile = WallTile(np.empty(nwbuf), np.empty(nwbuf), np.empty(nwbuf), np.empty(nwbuf),
+                     np.empty(nwbuf, dtype=nbr.wall_kind.dtype))
+    buf = np.empty(max(nbuf, nwbuf))
+    buf2 = np.empty(nwbuf)
+    row0 = cy0 * ne
+    for e in range(STRIP_M, STRIP_M + ncx):
+        p0, p1 = start[row0 + e], start[row0 + e + 1]
+        if p1 == p0:
+            continue
+        box = cell_box(X, Y, p0, p1)
+        nb = _fluid_tile(tile, nbr, X, U, cy0, e, box, r2_open)
+        nbp = _padded(nb)
+        nwp, nw = 0, 0
+        # a cell of particles that reach no wall buffers no wall source
+        if not (skip_far_walls and reaches_no_wall(box[2], B, r2_open) and reaches_no_wall(box[3], B, r2_open)):
+            nwp, nw = _wall_tile(wtile, nbr, WX, WU, cy0, e, box, r2_open)
+        for p in range(p0, p1):
+            xa, ya, ua = X[p], Y[p], U[p]
+            s = _fluid_candidates(xa, ya, ua, tile.x, tile.y, tile.u, tile.acc, p - p0 + 1, nbp, kernel_code,
+                                  operator_code, h, inv_h2, r2_open, fscale, eta2, buf)
+            work[2] += nb - (p - p0 + 1)
+            fb = 0.0
+            ft = 0.0
+            if nw > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
+                work[0] += 1
+                work[1] += nwp
+            if nwp > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
+                fb, ft = _wall_candidates(xa, ya, ua, wtile.x, wtile.y, wtile.u, wtile.d, wtile.kind, nwp,
+                                          kernel_code, operator_code, h, inv_h2, r2_open, fscale, eta2, wall_code,
+                                          B, uw_bottom, uw_top, buf, buf2)
+            acc_e[p] += s + (fb + ft)
+            flux[0] += cv * fb
+            flux[1] += cv * ft
+        for k in range(nb):
+            acc_e[tile.at[k]] += tile.acc[k]
+
+
+@njit(error_model="numpy", parallel=True)
 def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, skip_far_walls, work):
-    """As :func:`laplacian_sources`, visiting each fluid-fluid pair once.
+    """As :func:`laplacian_sources`, visiting each fluid-fluid pair once; the strip rows run in parallel.
 
     Fluid particles (``X, U`` at the extended positions of
     ``_neighbours_jit.sort_into_strips`` with m = STRIP_M halo columns; heights,
@@ -260,37 +406,36 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
     lower of its two cell rows, and within a row from the lower position.
 
     For each cell (row cy, extended column e) the candidates are copied into
-    one contiguous buffer: the columns e .. e + m of row cy, then the columns
-    e - m .. e + m of each row cy + 1 .. cy + m (each a contiguous range of the
-    sorted sources). The candidates of the cell's particle p are then the
-    buffer's suffix after p itself. Each term d = w (u_a - u_b) is added to a
-    and subtracted from b (the pair weight is symmetric, so the sum is the
-    one-sided sum up to rounding); the buffer's accumulators go back to their
-    sources and the halo's onto their particles. Wall sources (columns
-    e - m .. e + m of rows cy - m .. cy + m) are buffered per cell too and
-    summed one-sided. Needs ncx >= 2 m + 1 (distinct wrapped columns).
+    one contiguous ``Tile`` (:func:`_fluid_tile`): the cell's own particles,
+    then those of the columns e .. e + m of row cy and e - m .. e + m of the
+    rows cy + 1 .. cy + m that lie within the interaction radius of the cell's
+    bounding box (:func:`cell_box`; the others meet none of its particles).
+    The candidates of the cell's particle p are the tile's suffix after p.
+    Each term d = w (u_a - u_b) is added to a and subtracted from b (the pair
+    weight is symmetric, so the sum is the one-sided sum up to rounding); the
+    tile's accumulators go back to their extended positions and the halo's
+    onto their particles. Wall sources (columns e - m .. e + m of rows
+    cy - m .. cy + m, near the box) are buffered per cell too and summed
+    one-sided. Needs ncx >= 2 m + 1 (distinct wrapped columns).
+
+    Parallel without atomics and independent of the thread count: the strip
+    row cy writes only rows cy .. cy + m, into the accumulator of its colour
+    cy mod (m + 1), so no two rows of one colour write the same entry, and
+    every entry of an accumulator is written by one row, in a fixed order.
+    The colours, the rows' wall fluxes and counters are then summed in a
+    fixed order: the results are the same bits for every thread count.
 
     With ``skip_far_walls`` a fluid particle whose support cannot reach a
     wall (:func:`reaches_no_wall`) skips the wall-source loop, and a cell of
     such particles does not even buffer its wall sources; without it every
-    particle of a cell with wall sources within m cell rows runs the loop
-    (its out-of-reach terms are masked to exact zeros, so the results are
+    particle of a cell with wall sources near it runs the loop (its
+    out-of-reach terms are masked to exact zeros, so the results are
     equal). ``work`` (int64, 3) accumulates the fluid particles that ran the
     wall loop, the wall candidates and the fluid candidates they evaluated.
     `geometry` supplies B and the volume, `pair` the pair model, `walls` the wall state.
     """
-    Y, src, start = nbr.fluid_y, nbr.fluid_source, nbr.fluid_start
-    WY, WD, WK, wstart = nbr.wall_y, nbr.wall_depth, nbr.wall_kind, nbr.wall_start
-    ncx, ncy, m = nbr.ncx, nbr.ncy, STRIP_M
-    B, vol = geometry.B, geometry.volume
-    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
-    c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
-    wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
-    ne = ncx + 2 * m
+    src, start, wstart, ncy, m = nbr.fluid_source, nbr.fluid_start, nbr.wall_start, nbr.ncy, STRIP_M
     nf = out.size
-    acc_e = np.zeros(X.size)
-    inv_h2 = 1.0 / (h * h)
-    cv = c * vol
     most = 0
     for cell in range(start.size - 1):
         most = max(most, start[cell + 1] - start[cell])
@@ -298,86 +443,24 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
     for cell in range(wstart.size - 1):
         wmost = max(wmost, wstart[cell + 1] - wstart[cell])
     nbuf = _padded((m + 1) * (2 * m + 1) * most)
-    BX, BY, BU, BA = np.empty(nbuf), np.empty(nbuf), np.empty(nbuf), np.empty(nbuf)
     nwbuf = _padded((2 * m + 1) ** 2 * wmost)
-    WBX, WBY, WBU, WBD = np.empty(nwbuf), np.empty(nwbuf), np.empty(nwbuf), np.empty(nwbuf)
-    WBK = np.empty(nwbuf, dtype=WK.dtype)
-    buf = np.empty(max(nbuf, nwbuf))
-    buf2 = np.empty(nwbuf)
-    seg0 = np.empty(m + 1, dtype=np.int64)      # the buffer's source ranges and their offsets in it
-    seg1 = np.empty(m + 1, dtype=np.int64)
-    for cy0 in range(ncy):
-        row0 = cy0 * ne
-        for e in range(m, m + ncx):
-            p0, p1 = start[row0 + e], start[row0 + e + 1]
-            if p1 == p0:
-                continue
-            nseg = 0
-            nb = 0
-            for cy in range(cy0, min(cy0 + m + 1, ncy)):
-                row = cy * ne
-                q0 = p0 if cy == cy0 else start[row + e - m]
-                q1 = start[row + e + m + 1]
-                seg0[nseg] = q0
-                seg1[nseg] = q1
-                nseg += 1
-                BX[nb:nb + q1 - q0] = X[q0:q1]
-                BY[nb:nb + q1 - q0] = Y[q0:q1]
-                BU[nb:nb + q1 - q0] = U[q0:q1]
-                nb += q1 - q0
-            nbp = _padded(nb)
-            BX[nb:nbp] = _FAR
-            BY[nb:nbp] = _FAR
-            BU[nb:nbp] = 0.0
-            BA[:nbp] = 0.0
-            nw = 0
-            cy_end = min(cy0 + m + 1, ncy)
-            if skip_far_walls:          # a cell of particles that reach no wall buffers no wall source
-                near = False
-                for p in range(p0, p1):
-                    near = near or not reaches_no_wall(Y[p], B, r2_open)
-                if not near:
-                    cy_end = 0
-            for cy in range(max(cy0 - m, 0), cy_end):
-                row = cy * ne
-                q0, q1 = wstart[row + e - m], wstart[row + e + m + 1]
-                WBX[nw:nw + q1 - q0] = WX[q0:q1]
-                WBY[nw:nw + q1 - q0] = WY[q0:q1]
-                WBU[nw:nw + q1 - q0] = WU[q0:q1]
-                WBD[nw:nw + q1 - q0] = WD[q0:q1]
-                WBK[nw:nw + q1 - q0] = WK[q0:q1]
-                nw += q1 - q0
-            nwp = _padded(nw)
-            WBX[nw:nwp] = _FAR
-            WBY[nw:nwp] = _FAR
-            WBU[nw:nwp] = 0.0
-            WBD[nw:nwp] = 0.0
-            WBK[nw:nwp] = BOTTOM
-            for p in range(p0, p1):
-                xa = X[p]
-                ya = Y[p]
-                ua = U[p]
-                s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kernel_code, operator_code, h,
-                                      inv_h2, r2_open, fscale, eta2, buf)
-                work[2] += nb - (p - p0 + 1)
-                fb = 0.0
-                ft = 0.0
-                if nw > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
-                    work[0] += 1
-                    work[1] += nwp
-                    fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kernel_code, operator_code,
-                                              h, inv_h2, r2_open, fscale, eta2, wall_code, B, uw_bottom, uw_top,
-                                              buf, buf2)
-                acc_e[p] += s + (fb + ft)
-                wall_flux[0] += cv * fb
-                wall_flux[1] += cv * ft
-            nb = 0
-            for k in range(nseg):
-                q0, q1 = seg0[k], seg1[k]
-                acc_e[q0:q1] += BA[nb:nb + q1 - q0]
-                nb += q1 - q0
+    colours = np.zeros((m + 1, X.size))
+    flux = np.zeros((ncy, 2))
+    counts = np.zeros((ncy, 3), dtype=np.int64)
+    for cy0 in prange(ncy):
+        _cell_row(cy0, nbr, X, U, WX, WU, geometry, pair, walls, skip_far_walls, colours[cy0 % (m + 1)], flux[cy0],
+                  counts[cy0], nbuf, nwbuf)
     acc = np.zeros(nf)
-    for k in range(start[start.size - 1]):
-        acc[src[k]] += acc_e[k]
+    for k in range(X.size):
+        s = colours[0, k]
+        for c in range(1, m + 1):
+            s += colours[c, k]
+        acc[src[k]] += s
+    cv = pair.prefactor * geometry.volume
     for a in range(nf):
         out[a] = cv * acc[a]
+    for cy in range(ncy):
+        wall_flux[0] += flux[cy, 0]
+        wall_flux[1] += flux[cy, 1]
+        for i in range(3):
+            work[i] += counts[cy, i]

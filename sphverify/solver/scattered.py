@@ -31,6 +31,7 @@ from .._validate import choice, finite, finite_array
 from ..errors import InputError
 from ..walls._jit import FFP
 from ._records import PairList
+from ._threads import check_threads, using_threads
 from ._scattered_jit import kernel_sums, laplacian_matrix, laplacian_pairs, neighbour_pairs
 from ._walls_jit import BOTTOM, FLUID, TOP, build_sources
 from .discrete import Channel
@@ -64,17 +65,22 @@ class ScatteredChannel:
         (bottom wall) or > B (top wall). Default: the lattice rows.
     eta2 : float
         Regularisation eta^2 >= 0 of the pair term.
+    threads : int, optional
+        Threads of the compiled loops (pair search, kernel sums, Laplacian), in
+        [1, ``NUMBA_NUM_THREADS``]; default numba's current count. The results are
+        the same bits for every count.
 
     Raises
     ------
     InputError
-        Bad ids, h, dx_over_h, eta2, `volumes`; x, y of different shapes, not
+        Bad ids, h, dx_over_h, eta2, `volumes`, `threads`; x, y of different shapes, not
         1-D, non-finite, or y outside (0, B); `ffp` with another wall, or an FFP
         particle inside the channel.
     """
 
     def __init__(self, wall, operator, kernel, h, dx_over_h, x, y, *, L=2.0, B=1.0, volumes="kernel-sum",
-                 ffp=None, eta2=0.0):
+                 ffp=None, eta2=0.0, threads=None):
+        self.threads = check_threads(threads)
         self.channel = ch = Channel(wall, operator, kernel, h, dx_over_h, L=L, B=B, eta2=eta2)
         lat = ch.lattice
         self.volume_choice = volumes = choice("volumes", volumes, VOLUMES)
@@ -110,11 +116,12 @@ class ScatteredChannel:
         self.parent = np.rint(sidx).astype(np.int64)
         self.parent[:nf] = np.arange(nf)
         g = ch.geometry
-        self.pairs = PairList(*neighbour_pairs(nf, sx, sy, g.xmin, g.ymin, g.wx, g.wy, g.ncx, g.ncy, g.L,
-                                               lat.r2_open))
-        self.start, self.nbr, self.dxs, self.dys = self.pairs
-        self.kernel_sum = kernel_sums(nf, self.start, self.dxs, self.dys, ch.kernel.code, lat.h,
-                                      ch.kernel.norm(2) / lat.h**2)
+        with using_threads(self.threads):
+            self.pairs = PairList(*neighbour_pairs(nf, sx, sy, g.xmin, g.ymin, g.wx, g.wy, g.ncx, g.ncy, g.L,
+                                                   lat.r2_open))
+            self.start, self.nbr, self.dxs, self.dys = self.pairs
+            self.kernel_sum = kernel_sums(nf, self.start, self.dxs, self.dys, ch.kernel.code, lat.h,
+                                          ch.kernel.norm(2) / lat.h**2)
         if volumes == "kernel-sum":
             vf = 1.0 / self.kernel_sum
         else:
@@ -142,8 +149,9 @@ class ScatteredChannel:
         su[has] = u[self.parent[has]]
         out = np.empty(self.n)
         ch = self.channel
-        laplacian_pairs(self.n, self.y, su, self.sd, self.kind, self.source_volumes, self.pairs, ch.lattice.B,
-                        ch.pair, ch.walls(uwb, uwt), out)
+        with using_threads(self.threads):
+            laplacian_pairs(self.n, self.y, su, self.sd, self.kind, self.source_volumes, self.pairs, ch.lattice.B,
+                            ch.pair, ch.walls(uwb, uwt), out)
         return out
 
     def matrix(self, uw_bottom=0.0, uw_top=0.0):
@@ -157,14 +165,14 @@ class ScatteredChannel:
 
 
 def scattered_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw=0.0, Uw_top=None, L=2.0, B=1.0,
-                      volumes="kernel-sum", ffp=None, eta2=0.0):
+                      volumes="kernel-sum", ffp=None, eta2=0.0, threads=None):
     r"""Discrete SPH Laplacian of u = (f(y), 0) at scattered fluid particles.
 
     Parameters
     ----------
     field : str or Field
         The manufactured field (``FIELDS`` id or object).
-    wall, operator, kernel, h, dx_over_h, x, y, L, B, volumes, ffp, eta2
+    wall, operator, kernel, h, dx_over_h, x, y, L, B, volumes, ffp, eta2, threads
         As for :class:`ScatteredChannel`.
     Uw, Uw_top : float
         Velocities of the walls at y = 0 and y = B (default f(B), as ``discrete_laplacian``).
@@ -177,6 +185,7 @@ def scattered_laplacian(field, wall, operator, kernel, h, dx_over_h, x, y, *, Uw
     from ..fields import FIELDS
 
     field = FIELDS.resolve(field, "field")
-    sc = ScatteredChannel(wall, operator, kernel, h, dx_over_h, x, y, L=L, B=B, volumes=volumes, ffp=ffp, eta2=eta2)
+    sc = ScatteredChannel(wall, operator, kernel, h, dx_over_h, x, y, L=L, B=B, volumes=volumes, ffp=ffp, eta2=eta2,
+                          threads=threads)
     uw_top = float(field.value(sc.channel.lattice.B)) if Uw_top is None else finite("Uw_top", Uw_top)
     return sc.laplacian(field.value(sc.y), finite("Uw", Uw), uw_top)

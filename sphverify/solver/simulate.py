@@ -19,6 +19,7 @@ from ..scenes import SCENES, Scene
 from .discrete import Channel
 from .result import SimulationResult
 from .stability import bulk_laplacian_of_quadratic, stability_bound
+from ._threads import check_threads, using_threads
 from .state import SOLVERS, TAKEDA_FORMS, ParticleState, RowState
 
 __all__ = ["simulate", "STARTS"]
@@ -250,7 +251,7 @@ def _result(req: _Request, plan: _Plan, run: _Run) -> SimulationResult:
 
 def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5, start="steady", t_end=None,
              dt_factor=0.125, eta2=0.0, allow_unstable=False, save_times=(), tau_max=TAU_MAX,
-             solver="auto", perturbation=0.0, takeda="images"):
+             solver="auto", perturbation=0.0, takeda="images", threads=None):
     r"""Run the x-periodic channel flow of `scene` with the discrete SPH viscous term.
 
     Everything after `operator` is keyword-only. Pressure terms removed, v = 0, density 1
@@ -316,6 +317,10 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
         :math:`\kappa(d_a)(u_a - U_w)` (``integral``, ``operators.takeda_kappa``;
         row solver). The integral is not exact on linear fields at finite dx/h
         (the lattice sum over the fluid no longer matches it).
+    threads : int, optional
+        Threads of the particle solver's pair loop, in [1, ``NUMBA_NUM_THREADS``]
+        (default: numba's current count, all cores unless ``NUMBA_NUM_THREADS``
+        says otherwise). The results are the same bits for every count.
 
     Returns
     -------
@@ -324,7 +329,7 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
     Raises
     ------
     InputError
-        Unknown ids, wall ``none``, h <= 0 or outside [1e-50, 1e50], dx_over_h
+        `threads` not None or an integer in [1, NUMBA_NUM_THREADS]; unknown ids, wall ``none``, h <= 0 or outside [1e-50, 1e50], dx_over_h
         outside (0, 1], B/dx or L/dx not integers, more than
         ``lattice.MAX_PARTICLES`` fluid particles, t_end <= 0 (or nu t_end/B^2
         underflowing), dt_factor <= 0, a run of more than :data:`MAX_STEPS` steps
@@ -359,8 +364,10 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
     >>> r.steps, bool(abs(r.deviation[-1]) < 1e-13)
     (10, True)
     """
+    threads = check_threads(threads)
     req = _check(scene, wall, operator, kernel=kernel, h=h, dx_over_h=dx_over_h, start=start, t_end=t_end,
                  dt_factor=dt_factor, eta2=eta2, allow_unstable=allow_unstable, save_times=save_times,
                  tau_max=tau_max, solver=solver, perturbation=perturbation, takeda=takeda)
     plan = _plan(req)
-    return _result(req, plan, _run(req, plan))
+    with using_threads(threads):
+        return _result(req, plan, _run(req, plan))
