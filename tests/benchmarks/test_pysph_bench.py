@@ -77,7 +77,7 @@ def test_bench_pysph_twenty_steps(benchmark, built):
         fresh["case"] = pc.build(H, RATIO)      # compiled module is cached: ~0.3 s, not timed
         return (STEPS, fresh["case"]), {}
 
-    benchmark.pedantic(pc.run_steps, setup=setup, rounds=3, iterations=1)
+    benchmark.pedantic(pc.run_steps, setup=setup, rounds=5, iterations=1)
     c = fresh["case"]
     assert c.steps == STEPS
     _, _, dev = pc.velocity_profile(0, c)
@@ -89,6 +89,7 @@ def test_bench_pysph_twenty_steps(benchmark, built):
                 min_us_per_particle_step=benchmark.stats.stats.min / (STEPS * nf) * 1e6,
                 pair_evaluations_per_second=STEPS * stats["evaluated_pairs"] / mean,
                 unique_pairs_per_second=STEPS * stats["unique_pairs"] / mean,
+                min_unique_pairs_per_second=STEPS * stats["unique_pairs"] / benchmark.stats.stats.min,
                 max_abs_deviation=float(np.abs(dev).max()))
     benchmark.extra_info.update(info)
 
@@ -108,3 +109,54 @@ def test_pysph_case_couette_stays_near_linear(built):
     assert np.abs(dev[10:-10]).max() < 1e-3
     np.testing.assert_allclose(dev, -dev[::-1], atol=1e-6)          # antisymmetric
     assert dev[0] > 5e-3 and dev[-1] < -5e-3                       # wall drag, both walls
+
+
+@pytest.mark.benchmark(group="20 steps, h=0.02, alternated with PySPH")
+def test_bench_alternated_with_pysph(benchmark, built):
+    """sphverify's serial 20 steps (FFP, MVT, gaussian3: PySPH's scene) and PySPH's, alternated round by round.
+
+    On a shared machine the load drifts between two benchmarks run one after the other; here
+    each round times one sphverify run (``_step_jit.run``, threads = 1) and then one PySPH run,
+    so both see the same load. The benchmark's own timing is a round (both runs); ``extra_info`` has
+    both minima (us per fluid particle-step, unique pairs per second) and their ratio, and
+    the ratio of every round.
+    """
+    import time
+
+    from sphverify.scenes import SCENES
+    from sphverify.solver._records import stop_rule, time_step
+    from sphverify.solver._step_jit import run
+    from sphverify.solver._threads import using_threads
+    from sphverify.solver.discrete import Channel
+
+    _, stats = built
+    sc = SCENES.resolve("couette", "scene")
+    ch = Channel("ffp", "mvt", "gaussian3", H, RATIO, L=sc.L, B=sc.B)
+    x0, y, _ = ch.lattice.fluid()
+    dt = 0.125 * H * H / sc.nu
+
+    def args():
+        return (x0.copy(), y, sc.steady(y).astype(float), ch.ffp._replace(x=ch.ffp.x.copy()), ch.geometry, ch.pair,
+                ch.walls(sc.U_bottom, sc.U_top), time_step(sc.nu, sc.G, dt), stop_rule(STEPS, 1.0, 0.0, sc.nc),
+                np.empty(STEPS + 1), 0)
+
+    ours, theirs = [], []
+
+    def one_round():
+        a = args()
+        t0 = time.perf_counter()
+        run(*a)
+        ours.append(time.perf_counter() - t0)
+        theirs.append(pc.run_steps(STEPS, pc.build(H, RATIO))[0])
+
+    with using_threads(1):
+        run(*args())                                 # warm the JIT
+        benchmark.pedantic(one_round, rounds=7, iterations=1)
+    n = y.size * STEPS
+    pairs = STEPS * stats["unique_pairs"]
+    benchmark.extra_info.update(
+        threads=1, particles=y.size, steps=STEPS, unique_pairs=stats["unique_pairs"],
+        sphverify_min_us_per_particle_step=min(ours) / n * 1e6,
+        pysph_min_us_per_particle_step=min(theirs) / n * 1e6,
+        sphverify_max_unique_pairs_per_second=pairs / min(ours), pysph_max_unique_pairs_per_second=pairs / min(theirs),
+        ratio_of_minima=min(theirs) / min(ours), ratio_per_round=[p / s for s, p in zip(ours, theirs)])

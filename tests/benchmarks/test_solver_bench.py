@@ -20,12 +20,14 @@ done in ``extra_info``:
 - ``unique_pairs_per_second`` (serial: also per core), ``us_per_particle`` /
   ``us_per_particle_step`` (mean time / fluid particles [/ steps]), and their ``min_`` twins.
 """
+import numba
 import numpy as np
 import pytest
 
 from sphverify.scenes import SCENES
 from sphverify.solver._records import stop_rule, time_step
 from sphverify.solver._step_jit import evaluate, run
+from sphverify.solver._threads import THREADING_LAYER, using_threads
 from sphverify.solver.discrete import Channel
 
 H, RATIO, STEPS = 0.02, 0.5, 20
@@ -81,13 +83,19 @@ def test_bench_one_viscous_evaluation(benchmark, op, wall):
     benchmark.extra_info.update(info)
 
 
+THREADS = sorted({1, 2} & set(range(1, numba.config.NUMBA_NUM_THREADS + 1)))
+
+
 @pytest.mark.benchmark(group="20 steps, h=0.02")
+@pytest.mark.parametrize("threads", THREADS)
 @pytest.mark.parametrize("wall", ["gp-asm", "ffp"])
-def test_bench_twenty_steps(benchmark, wall):
+def test_bench_twenty_steps(benchmark, wall, threads):
     """20 explicit Euler steps (``_step_jit.run``) of Couette from u = y, a fresh state each round.
 
     The same work as test_pysph_bench.py::test_bench_pysph_twenty_steps: dt = 0.125 h^2/nu, the
     wall sources and neighbours rebuilt every step; the setup (fresh arrays) is not timed.
+    ``threads`` = 1 is the serial figure (PySPH's case is serial); 2 the parallel pair loop
+    (``threading_layer`` in ``extra_info``).
     """
     sc = SCENES.resolve("couette", "scene")
     ch = Channel(wall, "mvt", "gaussian3", H, RATIO, L=sc.L, B=sc.B)
@@ -102,8 +110,9 @@ def test_bench_twenty_steps(benchmark, wall):
                 ch.walls(sc.U_bottom, sc.U_top), time_step(sc.nu, sc.G, dt), stop_rule(STEPS, 1.0, 0.0, sc.nc),
                 energy, 0), {}
 
-    run(*setup()[0])                               # warm the JIT
-    steps, bad_step, _, _ = benchmark.pedantic(run, setup=setup, rounds=3, iterations=1)
+    with using_threads(threads):
+        run(*setup()[0])                           # warm the JIT
+        steps, bad_step, _, _ = benchmark.pedantic(run, setup=setup, rounds=5, iterations=1)
     assert steps == STEPS and bad_step == -1
     dev = state["u"] - y
     if wall == "gp-asm":                           # exact to rounding but for the q = 3 kernel cut
@@ -113,9 +122,11 @@ def test_bench_twenty_steps(benchmark, wall):
     info = _work(ch)
     st = benchmark.stats.stats
     n = y.size
-    info.update(steps=STEPS, dt=dt, us_per_particle_step=st.mean / (STEPS * n) * 1e6,
+    info.update(steps=STEPS, dt=dt, threads=threads, threading_layer=THREADING_LAYER,
+                us_per_particle_step=st.mean / (STEPS * n) * 1e6,
                 min_us_per_particle_step=st.min / (STEPS * n) * 1e6,
                 unique_pairs_per_second=STEPS * info["unique_pairs"] / st.mean,
+                min_unique_pairs_per_second=STEPS * info["unique_pairs"] / st.min,
                 max_abs_deviation=float(np.abs(dev).max()))
     benchmark.extra_info.update(info)
 

@@ -147,3 +147,15 @@ def test_using_threads_restores_the_count():
 def test_pool_workers_share_the_cores(jobs, cores, expected):
     assert worker_threads(jobs, cores) == expected
     assert worker_threads(jobs, cores) * min(jobs, cores) <= cores
+
+
+def test_a_spawned_pool_worker_runs_on_the_threads_it_was_given():
+    """What ``reports.runner`` does for ``reproduce --jobs N``: each spawned worker gets worker_threads(N)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from sphverify.solver._threads import set_worker_threads
+
+    with ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=set_worker_threads, initargs=(1,)) as pool:
+        assert pool.submit(numba.get_num_threads).result() == 1
