@@ -11,6 +11,7 @@ thread-safe, so that several Python threads (a dask threaded scheduler, a user's
 may run sphverify at once, where ``workqueue`` aborts the process on a concurrent launch.
 Its one hazard, GNU libgomp's fork-unsafety, does not arise in sphverify's own process
 pools: they use the ``spawn`` context (``reports.runner``). ``tbb`` is not required.
+``OMP_WAIT_POLICY`` defaults to ``PASSIVE`` (idle threads sleep instead of spinning).
 
 The thread count is numba's (``NUMBA_NUM_THREADS``, default all cores) unless a call passes
 ``threads=`` (:func:`check_threads`, :func:`using_threads`); pools of worker processes give
@@ -30,6 +31,10 @@ __all__ = ["THREADING_LAYER", "check_threads", "using_threads", "worker_threads"
 
 
 def _layer() -> str:
+    # libgomp's threads spin after a parallel region by default, taking the core the serial part
+    # between two regions needs: 3.5x slower on 2 busy cores, measured; passive waiting costs nothing
+    # there. Read once when libgomp loads (below), and only if the environment does not say.
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     if os.environ.get("NUMBA_THREADING_LAYER"):
         return numba.config.THREADING_LAYER
     try:
