@@ -50,3 +50,37 @@ def test_h0005_loop_time_is_the_committed_scale_ladder():
     lo, hi = (float(x) for x in re.search(r"whole call (\d+)–(\d+) s", text).groups())
     calls = [r["total_seconds"] for r in runs]
     assert round(min(calls)) == lo and round(max(calls)) == hi, calls
+
+
+def test_cold_start_table_and_ratios_are_the_committed_json():
+    """The README's compile-cache table is ``docs/results/cold_start.json`` (fastest round per mode)
+    and the paragraph above it summarises that table (warm/off, cold/off, warm/floor)."""
+    bench = {b["extra_info"]["command"]: b["extra_info"]
+             for b in json.loads((RESULTS / "cold_start.json").read_text())["benchmarks"]}
+    for command, x in bench.items():
+        cells = _readme.row(f"`{command}`")
+        t = x["min_seconds"]
+        values = (t["floor"], t["off"], t["cold"], t["warm"],
+                  x["warm_over_off"], x["warm_over_floor"], x["cold_over_off"])
+        for value, cell in zip(values, cells[1:], strict=True):
+            _readme.assert_as_printed(value, cell, f"{command}: {cell}")
+    text = _readme.sentence("The first process")
+    speedup = {c: 1 / x["warm_over_off"] for c, x in bench.items()}
+    compact = [v for c, v in speedup.items() if c.startswith("sphverify laplacian")
+               and not c.endswith("gaussian")]
+    lo, hi = _readme.after("a compact-kernel `sphverify laplacian` ", text, 2)
+    assert (round(min(compact)), round(max(compact))) == (int(lo), int(hi)), compact
+    (rows,) = _readme.after("a tiny row-solver `simulate` about ", text)
+    assert round(speedup["sphverify simulate couette --h 0.1"]) == int(rows)
+    (particles,) = _readme.after("a particle-solver one about ", text)
+    assert round(speedup["sphverify simulate couette --h 0.1 --solver particles"], -1) == int(particles)
+    (gaussian,) = _readme.after("compiles little: ", text)
+    assert round(speedup["sphverify laplacian --kernel gaussian"]) == int(gaussian)
+    (cold,) = _readme.after("writing the cache adds up to ", text)
+    assert round(100 * (max(x["cold_over_off"] for x in bench.values()) - 1), -1) == int(cold)
+    lo, hi = _readme.after("(", text.split("runs one compiled function costs", 1)[1], 2)
+    floors = [x["warm_over_floor"] for x in bench.values()]
+    assert (round(min(floors), 1), round(max(floors), 1)) == (float(lo), float(hi)), floors
+    seconds = [x["min_seconds"]["floor"] for x in bench.values()]
+    lo, hi = (float(v) for v in re.search(r"floor alone took (\d+)–(\d+) s", text).groups())
+    assert (round(min(seconds)), round(max(seconds))) == (lo, hi), seconds
