@@ -12,7 +12,10 @@ last cell. A figure that no test checks yet is marked ``<!-- unchecked: why -->`
 listed by ``python tests/test_claims.py`` and counted against ``UNCHECKED_BUDGET``, which may
 only go down. Times are never asserted (the house rule): a sentence with a measured time is
 marked ``<!-- timed: where it comes from -->``, naming the committed file or the run it was read
-from (a named file must exist). Numbers that are settings rather than measurements (``h = 0.05``, a tolerance
+from (a named file must exist). A dated write-up of one-off runs (``RECORDS``, e.g. the PySPH
+comparison of 13 Dec 2026) marks the other figures of those runs ``<!-- record: date, source -->``:
+a figure as it was measured that day, not a claim about today's code and not counted as checked;
+the mark must carry a date and is refused outside ``RECORDS``. Numbers that are settings rather than measurements (``h = 0.05``, a tolerance
 chosen by the user, a version) are recognised by the rules in ``_is_setting``; a sentence
 whose only numbers are settings the rules miss is marked ``<!-- setting -->``.
 
@@ -39,15 +42,16 @@ DOCUMENTS = ("README.md", "docs/*.md")
 # Unchecked figures still marked <!-- unchecked -->; lower it when you add a check.
 UNCHECKED_BUDGET = 5
 
+# Dated write-ups of one-off runs, where <!-- record: date, source --> may mark a figure.
+RECORDS = ("docs/pysph_comparison.md",)
+_DATE = re.compile(r"\b\d{1,2} (?:Jan|Feb|Mar|Apr|May|Jun|Jul|Aug|Sep|Oct|Nov|Dec) \d{4}\b")
+
 # Sections other helpers were writing while the scheme went in (issue 14): the lead marks them
 # after merging and removes the entry. (file, heading text as written, without the #s)
 PENDING = (
-    ("README.md", "Verify your own SPH code (`sphverify.verify_operator`, first part)"),
-    ("docs/pysph_comparison.md", "*"),
-    ("docs/plugin.md", "*"),
 )
 
-_MARK = re.compile(r"<!--\s*(checked|timed|unchecked|setting)\b:?(.*?)-->", re.S)
+_MARK = re.compile(r"<!--\s*(checked|timed|unchecked|setting|record)\b:?(.*?)-->", re.S)
 _CODE_SPAN = re.compile(r"`[^`\n]*`")
 _LINK_TARGET = re.compile(r"\]\([^)]*\)")
 _PATHISH = re.compile(r"\S*[/_]\S*\.(?:json|txt|md|py|png|npz|csv)\b|\S+_\S+")
@@ -155,8 +159,11 @@ def sentences(path):
             continue
         text = " ".join(block)
         marks = list(_MARK.finditer(text))
+        if not marks and re.fullmatch(r"(?:\s*<!--.*?-->)+\s*", text, flags=re.S):
+            continue                       # another comment (a generated block's start): transparent
         if marks and _MARK.sub("", text).strip() == "":
             carried = marks[-1]            # a comment on its own line marks the next block
+            in_table = False               # (also right after a table)
             continue
         if kind == "row":
             if not in_table:
@@ -270,6 +277,13 @@ def test_every_file_a_timed_mark_names_exists():
     gone = [(s, f) for s, f in named if not (ROOT / f).is_file()]
     assert not gone, "timed marks name files that do not exist:\n" + "\n".join(
         f"{f}\n  named by {_where(s)}" for s, f in gone)
+
+
+def test_record_marks_are_dated_and_only_in_records():
+    bad = [s for s in all_sentences() if s.kind == "record"
+           and (s.path not in RECORDS or not _DATE.search(s.note))]
+    assert not bad, "record marks outside RECORDS or without a date (e.g. 13 Dec 2026):\n" + "\n".join(
+        _where(s) for s in bad)
 
 
 def test_unchecked_figures_stay_within_budget():

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import _readme
+
 try:
     import pysph  # noqa: F401
 except ImportError:                                  # pragma: no cover - depends on the install
@@ -273,3 +275,15 @@ def test_pysph_integrator_couette_energy_matches_a_numpy_euler_loop():
     drift, drift_ref = E - E[0], ref - ref[0]
     assert np.max(np.abs(drift_ref)) > 1e-8 * ref[0]            # the wall does change E_k: a drift to compare
     assert np.max(np.abs(drift - drift_ref)) <= 1e-8 * np.max(np.abs(drift_ref))
+    text = _readme.sentence("A transient across codes")
+    (largest,) = _readme.after("the drift is ", text)
+    _readme.assert_as_printed(np.max(np.abs(drift_ref)) / ref[0], largest, "largest drift / E_k(0)")
+
+
+def test_readme_adami_summary_is_the_table():
+    """README consistency: "shear defect 2–3 %" spans the (checked) table's Adami rows."""
+    text = _readme.sentence("PySPH's Adami wall is none of the seed's models")
+    lo, hi = (float(x) for x in re.search(r"shear defect (\d+)–(\d+) %", text).groups())
+    defects = [float(_readme.row(("Adami (`SetWallVelocity` + `SolidWallNoSlipBC`)", f"`{k}`"))[-1])
+               for k in ("wendland-c2", "cubic-spline", "quintic-spline")]
+    assert (math.floor(100 * min(defects)), math.ceil(100 * max(defects))) == (lo, hi), defects

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+import _readme
+
 from sphverify import KERNELS
 from sphverify.errors import InputError
 
@@ -134,3 +136,18 @@ def test_code_dispatch_reaches_each_kernels_own_shape_functions():
     for k in KERNELS:
         for q in (0.0, 0.3, 1.0, 1.7, 2.5, 2.99, 3.5):
             assert shape(k.code, q) == k._w(q) and shape_derivative_over_q(k.code, q) == k._dw_over_q(q), (k.id, q)
+
+
+def test_pysph_comparison_figures_of_the_cut_gaussian_and_eta():
+    """docs/pysph_comparison.md, "Caveats": gaussian3's 2-D normalisation against PySPH's uncut
+    e^{-q^2}/(pi h^2) (0.12 %), and eta h^2 = 0.01 h^2 on the nearest pair at dx/h = 0.5 (4 %)."""
+    doc = "docs/pysph_comparison.md"
+    k = KERNELS.resolve("gaussian3")
+    h = 0.37
+    sigma = float(k.w(np.array([0.0]), h)[0]) * math.pi * h * h / (1.0 - math.exp(-9.0))
+    assert sigma == pytest.approx(1.0 / (1.0 - 10.0 * math.exp(-9.0)), rel=1e-13)   # the page's formula
+    (norm,) = _readme.after("the normalisations differ by ", _readme.sentence("normalisations differ by", doc))
+    _readme.assert_as_printed(100.0 * (sigma - 1.0), norm, "normalisation difference, %")
+    (weight,) = _readme.after("nearest-pair weight by ", _readme.sentence("nearest-pair weight by", doc))
+    r2 = 0.5 ** 2                                      # nearest pair at r = dx = h/2, in units of h^2
+    _readme.assert_as_printed(100.0 * (1.0 - r2 / (r2 + 0.01)), weight, "eta's change of the weight, %")

@@ -203,4 +203,4 @@ def test_wendland_c2_against_an_independent_line_reduction(wall, operator, field
     got = sphverify.laplacian(field, wall, operator, "wendland-c2", h, ys, Uw=float(fobj.value(0.0)))
     want = np.array([_line_reduced(wall, operator, f, h, y) for y in ys])
     scale = _scale(fobj, h) + np.abs(want)
-    assert np.all(np.abs(got - want) / scale < 1e-10), np.abs(got - want) / scale     # measured: <= 4.7e-12
+    assert np.all(np.abs(got - want) / scale < 1e-11), np.abs(got - want) / scale     # the README bound (measured <= 4.7e-12)

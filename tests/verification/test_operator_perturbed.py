@@ -11,6 +11,8 @@ import math
 import numpy as np
 import pytest
 
+import _readme
+
 from sphverify.errors import InputError
 from sphverify.scenes._lattice import perturb
 from sphverify.solver.scattered import ScatteredChannel
@@ -105,7 +107,8 @@ class Scattered:
         return sc.laplacian(f.u, uw_bottom=case.Uw, uw_top=0.0)
 
 
-WALLS4 = [w for w in REFERENCE_WALLS if w != "truncated"]
+# the walls ScatteredChannel has (adami, morris and marrone have no channel lattice sum yet)
+WALLS4 = [w for w in REFERENCE_WALLS if w in ("gp-asm", "gp-u0m", "ffp", "takeda")]
 
 
 @pytest.mark.parametrize("periodic", [False, True])
@@ -175,6 +178,11 @@ def test_dx_ladder_converges_to_the_continuous_laplacian_at_fixed_h():
         assert cc.gaps[0] > cc.gaps[1] > cc.gaps[2]
         assert cc.verdict.behaviour == "converges" and cc.verdict.order > p, cc.describe()
         assert cc.gaps == tuple(rep.continuous_gap(field, 0.05, r) for r in rep.dx_ladder)
+    readme = _readme.sentence("**A ladder of dx/h**")
+    lin = _readme.after("order ", readme.split("GP-U0M ×", 1)[1])[0]
+    quad = _readme.after("linear field, ", readme)[0]
+    _readme.assert_as_printed(rep.continuous_convergence("linear").verdict.order, lin, "linear order")
+    _readme.assert_as_printed(rep.continuous_convergence("quadratic").verdict.order, quad, "quadratic order")
     text = str(rep)
     assert "convergence to the continuous Laplacian of gp-u0m × mvt at fixed h" in text
     assert "dx/h = 0.25:" in text and "dx/h = 0.5 (primary):" in text

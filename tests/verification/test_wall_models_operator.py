@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 import sphverify
+
+import _readme
 from sphverify.walls import Morris
 from sphverify.verification.operator_case import operator_case
 from sphverify.verification.operator_check import ReferenceOperator, _reference, _Sources, verify_operator
@@ -67,3 +69,91 @@ def test_lattice_sums_converge_to_the_continuous_laplacian(wall, operator):
         gaps.append(float(np.max(np.abs(L - cont))))
     print(wall, operator, gaps)
     assert gaps[2] < gaps[1] < gaps[0] and gaps[2] < 0.3 * gaps[0], gaps
+
+
+# --- the README table "The walls practitioners use" and the bullets under it ----------------
+
+_WALL_TABLE_KERNELS = ("gaussian", "gaussian3", "wendland-c2", "wendland-c4", "cubic-spline",
+                       "quintic-spline")
+
+
+def _wall_table():
+    """{(kernel, wall): (h L(0) linear, L(0) quadratic, lattice shear defect), each {op: value}}.
+
+    The README's definitions: continuous at h = 0.1, y = 0; the shear defect of verify_operator on
+    the dx/h = 0.5 lattice at h = 0.05 (self-similar: test_verdicts_and_shear_defects).
+    """
+    out = {}
+    for kernel in _WALL_TABLE_KERNELS:
+        for wall in ("adami", "morris", "marrone"):
+            lin, quad, defect = {}, {}, {}
+            for op in ("mvt", "mcgvt"):
+                lin[op] = 0.1 * float(sphverify.laplacian("linear", wall, op, kernel, 0.1, [0.0])[0])
+                quad[op] = float(sphverify.laplacian("quadratic", wall, op, kernel, 0.1, [0.0])[0])
+                rep = verify_operator(ReferenceOperator(wall, op, probes_only=True), kernel=kernel,
+                                      h=(0.1, 0.05), fields=("linear",))
+                defect[op] = rep.shear_defect("linear", 0.05)
+            out[kernel, wall] = (lin, quad, defect)
+    return out
+
+
+@pytest.fixture(scope="module")
+def wall_table():
+    return _wall_table()
+
+
+def _assert_cell(values, cell, what):
+    """A "MVT / MCGVT" cell: each figure as printed, or below 1e-12 where it prints rounding."""
+    printed = _readme.printed(cell)
+    assert len(printed) == 2, cell
+    for op, figure in zip(("mvt", "mcgvt"), printed):
+        if abs(float(figure)) < 1e-12:
+            assert abs(values[op]) < 1e-12, (what, op, values[op])
+        else:
+            _readme.assert_as_printed(values[op], figure, f"{what} {op}")
+
+
+def test_readme_wall_table_is_what_laplacian_and_verify_operator_compute(wall_table):
+    """Regeneration check of the README table (the values themselves are checked against the
+    mpmath reference, a line reduction and brute-force sums elsewhere)."""
+    for (kernel, wall), (lin, quad, defect) in wall_table.items():
+        cells = _readme.row((f"`{kernel}`", f"`{wall}`"))
+        _assert_cell(lin, cells[2], f"{kernel} {wall} h L(0) linear")
+        _assert_cell(quad, cells[3], f"{kernel} {wall} L(0) quadratic")
+        _assert_cell(defect, cells[4], f"{kernel} {wall} shear defect")
+
+
+def _span(values, digits):
+    return round(min(values), digits), round(max(values), digits)
+
+
+def test_readme_wall_bullets_summarise_the_table(wall_table):
+    morris = _readme.sentence("`morris` sees U_w at y = 0")
+    d = [wall_table[k, "morris"][2][op] for k in _WALL_TABLE_KERNELS for op in ("mvt", "mcgvt")]
+    lo, hi = _readme.after("transmits ", morris, 2)
+    assert _span([100 * (1 - x) for x in d], 0) == (float(lo), float(hi)), d
+    lo, hi = _readme.after("(defect ", morris, 2)
+    assert _span(d, 2) == (float(lo), float(hi)), d
+
+    adami = _readme.sentence("`adami`: singular like 1/h")
+    ratio = [wall_table[k, "adami"][0]["mvt"] / wall_table[k, "morris"][0]["mvt"]
+             for k in _WALL_TABLE_KERNELS]
+    lo, hi = _readme.after("too, with ", adami, 2)
+    assert _span(ratio, 2) == (float(lo), float(hi)), ratio
+    assert all(wall_table[k, "adami"][0]["mcgvt"] < 0 for k in _WALL_TABLE_KERNELS)
+    quad = [wall_table[k, "adami"][1]["mvt"] for k in _WALL_TABLE_KERNELS]
+    lo, hi = _readme.after("quadratic wall value of ", adami, 2)
+    assert _span(quad, 2) == (float(lo), float(hi)), quad
+    assert abs(wall_table["gaussian", "adami"][2]["mvt"]) < 1e-12
+    mvt = [wall_table[k, "adami"][2]["mvt"] for k in _WALL_TABLE_KERNELS]
+    (most,) = _readme.after("at most ", adami)
+    _readme.assert_as_printed(max(mvt), most, "adami lattice defect, MVT")
+    mcgvt = [wall_table[k, "adami"][2]["mcgvt"] for k in _WALL_TABLE_KERNELS]
+    lo, hi = _readme.after("at most 0.028 with MVT, ", adami, 2)
+    assert _span(mcgvt, 2) == (float(hi), float(lo)), mcgvt
+
+    marrone = _readme.sentence("`marrone`: the linear MLS value")
+    for op, phrase in (("mvt", "quadratic wall value is "), ("mcgvt", "(MVT) and ")):
+        q = [wall_table[k, "marrone"][1][op] for k in _WALL_TABLE_KERNELS]
+        a, b = (float(x) for x in _readme.after(phrase, marrone, 2))
+        assert _span(q, 2) == (min(a, b), max(a, b)), (op, q)
