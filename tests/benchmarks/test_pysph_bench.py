@@ -19,6 +19,8 @@ module fixture and is recorded as ``compile_seconds``; it is never inside a time
 import numpy as np
 import pytest
 
+import _readme
+
 pytest.importorskip("pysph")
 
 import pysph_case as pc  # noqa: E402  (sibling module; rootdir-less tests dir is on sys.path)
@@ -108,3 +110,9 @@ def test_pysph_case_couette_stays_near_linear(built):
     assert np.abs(dev[10:-10]).max() < 1e-3
     np.testing.assert_allclose(dev, -dev[::-1], atol=1e-6)          # antisymmetric
     assert dev[0] > 5e-3 and dev[-1] < -5e-3                       # wall drag, both walls
+    # the 20-step row of docs/pysph_comparison.md's "Physics check" table, at its printed digits
+    cells = _readme.row(f"{STEPS} (", "docs/pysph_comparison.md")
+    _readme.assert_as_printed(float(np.abs(dev).max()), _readme.printed(cells[1])[0], "max |<u> - y|")
+    interior = (y > 0.1) & (y < 0.9)
+    _readme.assert_as_printed(float(np.abs(dev[interior]).max()), _readme.printed(cells[2])[0],
+                              "interior max |<u> - y|")
