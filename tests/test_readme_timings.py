@@ -84,3 +84,31 @@ def test_cold_start_table_and_ratios_are_the_committed_json():
     seconds = [x["min_seconds"]["floor"] for x in bench.values()]
     lo, hi = (float(v) for v in re.search(r"floor alone took (\d+)–(\d+) s", text).groups())
     assert (round(min(seconds)), round(max(seconds))) == (lo, hi), seconds
+
+
+def test_particle_loop_table_is_the_committed_alternated_run():
+    """The README's particle-loop table is ``docs/results/bench-loop-h002.json``: the alternated
+    sphverify/PySPH benchmark (minima per fluid particle-step, pairs per second, their ratio and
+    the range of the per-round ratios) and the 2-thread minima of ``test_bench_twenty_steps``."""
+    bench = {b["fullname"].split("::")[-1]: b for b in
+             json.loads((RESULTS / "bench-loop-h002.json").read_text())["benchmarks"]}
+    x = bench["test_bench_alternated_with_pysph"]["extra_info"]
+    ours, theirs = _readme.row("sphverify, 1 thread"), _readme.row("PySPH 1.0b2, serial")
+    _readme.assert_as_printed(x["sphverify_min_us_per_particle_step"], ours[1], "sphverify us/particle-step")
+    _readme.assert_as_printed(x["sphverify_max_unique_pairs_per_second"], ours[2], "sphverify pairs/s")
+    _readme.assert_as_printed(x["pysph_min_us_per_particle_step"], theirs[1], "PySPH us/particle-step")
+    _readme.assert_as_printed(x["pysph_max_unique_pairs_per_second"], theirs[2], "PySPH pairs/s")
+    ratio, lo, hi = _readme.printed(_readme.row("ratio")[1])
+    _readme.assert_as_printed(x["ratio_of_minima"], ratio, "ratio of the minima")
+    _readme.assert_as_printed(min(x["ratio_per_round"]), lo, "smallest round ratio")
+    _readme.assert_as_printed(max(x["ratio_per_round"]), hi, "largest round ratio")
+    text = _readme.sentence("Under that load 2 threads ran slower than 1")
+    two, one_lo, one_hi = _readme.printed(text.split("`test_bench_twenty_steps[*-2]`:", 1)[1])[:3]
+    mins = {k: b["extra_info"]["min_us_per_particle_step"] for k, b in bench.items()
+            if k.startswith("test_bench_twenty_steps[")}
+    twos = [v for k, v in mins.items() if k.endswith("-2]")]
+    ones = [v for k, v in mins.items() if k.endswith("-1]")]
+    assert twos and ones
+    assert all(abs(v - float(two)) <= 0.5 for v in twos), twos            # "10" printed to the unit
+    _readme.assert_as_printed(min(ones), one_lo, "1-thread minimum, lowest")
+    _readme.assert_as_printed(max(ones), one_hi, "1-thread minimum, highest")
