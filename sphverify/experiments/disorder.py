@@ -490,7 +490,7 @@ def relaxed_arrangement(lattice, kernel, seed, *, iterations=80, beta=0.25, max_
         sx, sy = build_sources(GP_U0M, x, y, np.zeros(n), B, lattice.reach, *empty, 0.0, 0.0)[:2]
         start, nbr, dxs, dys = neighbour_pairs(n, sx, sy, xmin, ymin, wx, wy, int(ncx), int(ncy), L,
                                                lattice.r2_open)
-        shifting_step(n, x, y, start, nbr, dxs, dys, k.code, h, fscale, lattice.volume, beta,
+        shifting_step(n, x, y, start, nbr, dxs, dys, k.record, h, fscale, lattice.volume, beta,
                       max_step * lattice.dx, L, B)
     return x, y
 

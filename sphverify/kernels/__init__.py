@@ -2,11 +2,12 @@
 from .._registry import Registry
 from ._base import Kernel
 from .gaussian import Gaussian, Gaussian3
+from .custom import CustomKernel, custom
 from .splines import CubicSpline, QuinticSpline
 from .wendland import WendlandC2, WendlandC4
 
 __all__ = ["KERNELS", "Kernel", "Gaussian", "Gaussian3", "WendlandC2", "WendlandC4",
-           "CubicSpline", "QuinticSpline"]
+           "CubicSpline", "QuinticSpline", "CustomKernel", "custom"]
 
 KERNELS: Registry[Kernel] = Registry("kernel", Kernel)
 for _cls in (Gaussian, Gaussian3, WendlandC2, WendlandC4, CubicSpline, QuinticSpline):

@@ -23,7 +23,8 @@ class Kernel:
     and the compiled scalar shape functions ``_w``, ``_dw`` and ``_dw_over_q``
     (the last is w'(q)/q, finite at q = 0). The support is open: w = w' = 0
     for q >= support, so a pair exactly at the edge does not interact.
-    ``code`` is the private integer that compiled loops branch on.
+    ``code`` is the private integer that compiled loops branch on, through the kernel's
+    ``record`` (a ``_records.KernelRecord``: the code and, for a tabulated kernel, its tables).
     ``quadrature_radius`` and ``quadrature_breaks`` tell the continuous
     integrators where to truncate (beyond it w' q^7 < 1e-28) and where to split.
     """
@@ -34,6 +35,16 @@ class Kernel:
     breakpoints: tuple = ()
     sigma: dict = {}
     code: int = -1
+
+    @property
+    def record(self):
+        """The ``_records.KernelRecord`` compiled code takes this kernel by (built-in: empty tables)."""
+        cls = type(self)
+        if cls.__dict__.get("_record") is None:
+            from ._records import builtin_record
+
+            cls._record = builtin_record(cls.code)
+        return cls._record
 
     @property
     def quadrature_radius(self) -> float:
@@ -52,7 +63,7 @@ class Kernel:
         q : array_like
             Dimensionless radii s / h >= 0 (a float for a scalar).
         """
-        return self._map(self._w, q)
+        return self._map("shape", q)
 
     def shape_derivative(self, q):
         """w'(q), shape of `q`.
@@ -62,7 +73,7 @@ class Kernel:
         q : array_like
             Dimensionless radii s / h >= 0.
         """
-        return self._map(self._dw, q)
+        return self._map("shape_derivative", q)
 
     def shape_derivative_over_q(self, q):
         """w'(q) / q, finite at q = 0; shape of `q`.
@@ -72,14 +83,14 @@ class Kernel:
         q : array_like
             Dimensionless radii s / h >= 0.
         """
-        return self._map(self._dw_over_q, q)
+        return self._map("shape_derivative_over_q", q)
 
-    @staticmethod
-    def _map(fn, q):
-        from ._jit import map_scalar
+    def _map(self, name, q):
+        """The compiled ``_jit.<name>(record, q)`` over the elements of `q`: the one path of every level."""
+        from . import _jit
 
         qa = np.asarray(q, dtype=float)
-        out = map_scalar(fn, qa.ravel())
+        out = _jit.map_kernel(getattr(_jit, name), self.record, np.ascontiguousarray(qa.ravel()))
         return out.reshape(qa.shape) if qa.ndim else float(out[0])
 
     # ---------------------------------------------------------------- dimensional

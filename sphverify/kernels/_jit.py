@@ -1,8 +1,11 @@
-"""Compiled helpers shared by all kernels (no formulas here): a map and the dispatch on ``kernel_code``.
+"""Compiled helpers shared by all kernels (no formulas here): maps and the dispatch on a ``KernelRecord``.
 
-``shape(kernel_code, q)`` is w(q) and ``shape_derivative_over_q(kernel_code, q)`` is w'(q)/q of
-the kernel whose private ``code`` is `kernel_code` (the names of the ``Kernel`` methods);
-compiled loops that take a kernel by code call these, the formulas stay in the kernel modules.
+``shape(kernel, q)`` is w(q), ``shape_derivative(kernel, q)`` is w'(q) and
+``shape_derivative_over_q(kernel, q)`` is w'(q)/q of the kernel whose
+``_records.KernelRecord`` is `kernel` (the names of the ``Kernel`` methods). The built-in
+kernels (codes 0..5) call their own compiled formulas, in the kernel modules; a tabulated
+kernel (code ``TABULATED``) evaluates its piecewise Chebyshev tables (:func:`tabulated`).
+Every record has one numba type: one compiled copy serves every kernel.
 """
 import numpy as np
 from .._jit import njit
@@ -25,28 +28,86 @@ def map_scalar(fn, q):
     return out
 
 
-def _by_code(attr):
-    """A compiled ``fn(kernel_code, q)`` that calls the kernel class attribute `attr` of that code."""
+@njit(error_model="numpy")
+def tabulated(kernel, table, q):
+    """The piecewise Chebyshev series of `table` (one of the record's tables) at q; 0 for q >= support.
+
+    The segment is found by a scan of the (few) breakpoints, the panel by one division
+    (uniform panels within a segment), the series summed by Clenshaw's recurrence. NaN gives NaN.
+    """
+    if q >= kernel.support:
+        return 0.0
+    if q != q:
+        return q
+    edges = kernel.edges
+    s = 0
+    while s + 2 < edges.size and q >= edges[s + 1]:
+        s += 1
+    x = (q - edges[s]) * kernel.inv_width[s]
+    k = min(max(int(x), 0), kernel.count[s] - 1)
+    t = 2.0 * (x - k) - 1.0
+    row = kernel.first[s] + k
+    n = table.shape[1]
+    b1 = 0.0
+    b2 = 0.0
+    for j in range(n - 1, 0, -1):
+        b0 = table[row, j] + 2.0 * t * b1 - b2
+        b2 = b1
+        b1 = b0
+    return table[row, 0] + t * b1 - b2
+
+
+def _by_code(attr, table):
+    """A compiled ``fn(kernel, q)``: the kernel class attribute `attr` of the built-in code, else `table`."""
     f0, f1, f2, f3, f4, f5 = (getattr(cls, attr) for cls in _IN_CODE_ORDER)
 
     @njit(error_model="numpy")
-    def by_code(kernel_code, q):
-        if kernel_code == 0:
+    def by_code(kernel, q):
+        code = kernel.code
+        if code == 0:
             return f0(q)
-        if kernel_code == 1:
+        if code == 1:
             return f1(q)
-        if kernel_code == 2:
+        if code == 2:
             return f2(q)
-        if kernel_code == 3:
+        if code == 3:
             return f3(q)
-        if kernel_code == 4:
+        if code == 4:
             return f4(q)
-        return f5(q)
+        if code == 5:
+            return f5(q)
+        return table(kernel, q)
 
     return by_code
 
 
-#: w(q) of the kernel with private code ``kernel_code``: ``shape(kernel_code, q)``.
-shape = _by_code("_w")
-#: w'(q)/q (finite at q = 0) of the kernel with private code ``kernel_code``.
-shape_derivative_over_q = _by_code("_dw_over_q")
+@njit(error_model="numpy")
+def _table_w(kernel, q):
+    return tabulated(kernel, kernel.w, q)
+
+
+@njit(error_model="numpy")
+def _table_dw(kernel, q):
+    return tabulated(kernel, kernel.dw, q)
+
+
+@njit(error_model="numpy")
+def _table_dw_over_q(kernel, q):
+    return tabulated(kernel, kernel.dw_over_q, q)
+
+
+#: w(q) of the kernel of record `kernel`: ``shape(kernel, q)``.
+shape = _by_code("_w", _table_w)
+#: w'(q) of the kernel of record `kernel`.
+shape_derivative = _by_code("_dw", _table_dw)
+#: w'(q)/q (finite at q = 0) of the kernel of record `kernel`.
+shape_derivative_over_q = _by_code("_dw_over_q", _table_dw_over_q)
+
+
+@njit(error_model="numpy")
+def map_kernel(fn, kernel, q):
+    """``fn(kernel, q[i])`` for every element of the 1-D float array `q` (a new array)."""
+    out = np.empty(q.size)
+    for i in range(q.size):
+        out[i] = fn(kernel, q[i])
+    return out

@@ -70,7 +70,7 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
     ``fields.FieldParts``, `radial` and `angular` the Gauss-Legendre (nodes, weights) in s (or t)
     and in the angle.
     """
-    kernel_code, radius_q, breaks_q = kernel.kernel_code, kernel.radius_q, kernel.breaks_q
+    record, radius_q, breaks_q = kernel.record, kernel.radius_q, kernel.breaks_q
     wall_code, Uw = walls.wall_code, walls.Uw
     poly, amp, wav, phase = field.poly, field.amp, field.wav, field.phase
     xr, wr = radial
@@ -91,7 +91,7 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
                 s = a + 0.5 * (b - a) * (xr[i] + 1.0)
                 phi = _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
                            -hp, hp, xa, wa, False)
-                total += 0.5 * (b - a) * wr[i] * s * shape_derivative_over_q(kernel_code, s / h) * phi
+                total += 0.5 * (b - a) * wr[i] * s * shape_derivative_over_q(record, s / h) * phi
             a = b
     if y >= R:
         return total
@@ -111,7 +111,7 @@ def polar_point(y, h, kernel, operator_code, walls, field, radial, angular):
                 phi += _arc(operator_code, wall_code, poly, amp, wav, phase, y, s, Uw, m,
                             -th0, hp, xa, wa, False)
                 # s ds = t dt
-                total += 0.5 * (b - a) * wr[i] * t * shape_derivative_over_q(kernel_code, s / h) * phi
+                total += 0.5 * (b - a) * wr[i] * t * shape_derivative_over_q(record, s / h) * phi
             a = b
     return total
 

@@ -9,18 +9,18 @@ import numpy as np
 
 __all__ = ["KernelQuadrature", "WallModel", "kernel_quadrature", "wall_model"]
 
-#: A kernel as the quadratures need it: its private ``kernel_code``, the radius ``radius_q`` beyond
+#: A kernel as the quadratures need it: its ``record`` (``kernels._records.KernelRecord``), the radius ``radius_q`` beyond
 #: which it is neglected and the radii ``breaks_q`` where the integrand is split, in units of h
 #: (``Kernel.quadrature_radius``, ``Kernel.quadrature_breaks``).
-KernelQuadrature = namedtuple("KernelQuadrature", ["kernel_code", "radius_q", "breaks_q"])
+KernelQuadrature = namedtuple("KernelQuadrature", ["record", "radius_q", "breaks_q"])
 
 #: A wall model as the integrands need it: its private ``wall_code`` and the wall velocity ``Uw``.
 WallModel = namedtuple("WallModel", ["wall_code", "Uw"])
 
 
 def kernel_quadrature(kernel) -> KernelQuadrature:
-    """The :data:`KernelQuadrature` of a resolved `kernel` (``Kernel``): int code, float radius, float breaks."""
-    return KernelQuadrature(int(kernel.code), float(kernel.quadrature_radius),
+    """The :data:`KernelQuadrature` of a resolved `kernel` (``Kernel``): its record, float radius, float breaks."""
+    return KernelQuadrature(kernel.record, float(kernel.quadrature_radius),
                             np.asarray(kernel.quadrature_breaks, dtype=float))
 
 

@@ -75,7 +75,7 @@ def _reduced(a, kernel, operator_code, radial, angular):
     The pieces next to t = 0 are graded geometrically from t = a (``_polar_jit.graded_edges``):
     the integrand has branch points (or poles, MCGVT) at t = +-i a, close to the real axis when a << R.
     """
-    kernel_code, radius_q, breaks_q = kernel.kernel_code, kernel.radius_q, kernel.breaks_q
+    record, radius_q, breaks_q = kernel.record, kernel.radius_q, kernel.breaks_q
     xr, wr = radial
     xg, wg = angular
     if a >= radius_q:
@@ -91,7 +91,7 @@ def _reduced(a, kernel, operator_code, radial, angular):
             for i in range(xr.size):
                 t = lo + half * (xr[i] + 1.0)
                 q = math.sqrt(a * a + t * t)
-                acc += (half * wr[i] * shape_derivative_over_q(kernel_code, q) * q
+                acc += (half * wr[i] * shape_derivative_over_q(record, q) * q
                         * _angular(operator_code, t / q, xg, wg) * t)
             lo = hi
     return acc / a

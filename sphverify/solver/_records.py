@@ -14,10 +14,11 @@ __all__ = ["PairModel", "ChannelGeometry", "WallState", "FixedParticles", "Neigh
            "TimeStep", "StopRule", "PairList", "STATS", "pair_model", "channel_geometry", "wall_state",
            "fixed_particles", "time_step", "stop_rule", "new_stats"]
 
-#: What the pair weight of one operator and kernel needs: the private codes, the smoothing length,
+#: What the pair weight of one operator and kernel needs: the kernel's ``record``
+#: (``kernels._records.KernelRecord``), the operator's private code, the smoothing length,
 #: ``scale`` = sigma_2 / h^4 (the factor of (1/r) dW/dr), the operator's ``prefactor`` c, the
 #: regularisation ``eta2`` and the open support edge ``r2_open`` (a pair counts iff r^2 < r2_open).
-PairModel = namedtuple("PairModel", ["kernel_code", "operator_code", "h", "scale", "prefactor", "eta2",
+PairModel = namedtuple("PairModel", ["kernel", "operator_code", "h", "scale", "prefactor", "eta2",
                                      "r2_open"])
 
 #: The x-periodic channel: period ``L``, width ``B``, spacing ``dx``, interaction radius ``reach``,
@@ -73,7 +74,8 @@ def pair_model(kernel, operator, h, eta2, r2_open) -> PairModel:
     Parameters
     ----------
     kernel, operator : Kernel, Operator
-        Resolved models (their ``code``, ``norm(2)`` and ``prefactor(2)`` are read).
+        Resolved models (the kernel's ``record`` and ``norm(2)``, the operator's ``code`` and
+        ``prefactor(2)`` are read).
     h : float
         Smoothing length, > 0.
     eta2 : float
@@ -82,7 +84,7 @@ def pair_model(kernel, operator, h, eta2, r2_open) -> PairModel:
         Squared interaction radius, shrunk so that pairs at the support edge never count.
     """
     h = float(h)
-    return PairModel(int(kernel.code), int(operator.code), h, float(kernel.norm(2) / h**4),
+    return PairModel(kernel.record, int(operator.code), h, float(kernel.norm(2) / h**4),
                      float(operator.prefactor(2)), float(eta2), float(r2_open))
 
 

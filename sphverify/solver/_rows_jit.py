@@ -28,7 +28,7 @@ from ._walls_jit import seen_velocity
 
 
 @njit(error_model="numpy")
-def offset_sum(delta, dy, dx, r2_open, kernel_code, operator_code, h, fscale, eta2, buf):
+def offset_sum(delta, dy, dx, r2_open, kernel, operator_code, h, fscale, eta2, buf):
     r""":math:`S(\delta, \Delta y) = \sum_m w(m\,dx + \delta, \Delta y)` over the pairs with r^2 < r2_open.
 
     ``delta`` in [0, dx) and ``dy != 0`` (no pair at r = 0). The m range is the
@@ -43,7 +43,7 @@ def offset_sum(delta, dy, dx, r2_open, kernel_code, operator_code, h, fscale, et
     half = math.sqrt(r2_open - dy2)
     m_lo = int(math.floor((-half - delta) / dx)) - 1
     n = min(int(math.ceil((half - delta) / dx)) + 2 - m_lo, buf.size)
-    if is_gaussian(kernel_code):
+    if is_gaussian(kernel):
         inv_h2 = 1.0 / (h * h)
         plain = operator_code == MVT and eta2 == 0.0
         for t in range(n):
@@ -55,7 +55,7 @@ def offset_sum(delta, dy, dx, r2_open, kernel_code, operator_code, h, fscale, et
         for t in range(n):
             dxp = (m_lo + t) * dx + delta
             r2 = dxp * dxp + dy2
-            buf[t] = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2) if r2 < r2_open else 0.0
+            buf[t] = pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2) if r2 < r2_open else 0.0
     return partial_sums(buf, n)
 
 
@@ -83,7 +83,7 @@ def row_laplacian(u, s, y, geometry, pair, walls, s_wall, ffp_depth, kappa, out,
     particle of the row; times nx it is the particle solver's sum over fluid particles).
     """
     B, dx, reach, vol = geometry.B, geometry.dx, geometry.reach, geometry.volume
-    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    kernel, operator_code, h, fscale = pair.kernel, pair.operator_code, pair.h, pair.scale
     c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
     wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     ny = u.size
@@ -98,7 +98,7 @@ def row_laplacian(u, s, y, geometry, pair, walls, s_wall, ffp_depth, kappa, out,
             dy = y[k] - y[j]
             if dy * dy >= r2_open:
                 break
-            w = offset_sum(phase(s[j], s[k], dx), dy, dx, r2_open, kernel_code, operator_code, h, fscale, eta2, buf)
+            w = offset_sum(phase(s[j], s[k], dx), dy, dx, r2_open, kernel, operator_code, h, fscale, eta2, buf)
             out[j] += w * (u[j] - u[k])
             out[k] += w * (u[k] - u[j])
     for j in range(ny):
@@ -112,24 +112,24 @@ def row_laplacian(u, s, y, geometry, pair, walls, s_wall, ffp_depth, kappa, out,
             for i in range(ffp_depth.size):
                 d = ffp_depth[i]
                 if db < reach:
-                    w = offset_sum(phase(s[j], s_wall[0], dx), db + d, dx, r2_open, kernel_code, operator_code,
+                    w = offset_sum(phase(s[j], s_wall[0], dx), db + d, dx, r2_open, kernel, operator_code,
                                    h, fscale, eta2, buf)
                     fb += w * (u[j] - uw_bottom)
                 if dt_ < reach:
-                    w = offset_sum(phase(s[j], s_wall[1], dx), dt_ + d, dx, r2_open, kernel_code, operator_code,
+                    w = offset_sum(phase(s[j], s_wall[1], dx), dt_ + d, dx, r2_open, kernel, operator_code,
                                    h, fscale, eta2, buf)
                     ft += w * (u[j] - uw_top)
         else:
             for k in range(ny):
                 # the ghost / image of row k below y = 0 (exists when y_k < reach), above y = B likewise
                 if db < reach and y[k] < reach:
-                    w = offset_sum(phase(s[j], s[k], dx), db + y[k], dx, r2_open, kernel_code, operator_code,
+                    w = offset_sum(phase(s[j], s[k], dx), db + y[k], dx, r2_open, kernel, operator_code,
                                    h, fscale, eta2, buf)
                     if w != 0.0:
                         fb += w * (u[j] - seen_velocity(wall_code, u[k], y[k], u[j], db, uw_bottom))
                 dk = B - y[k]
                 if dt_ < reach and dk < reach:
-                    w = offset_sum(phase(s[j], s[k], dx), dt_ + dk, dx, r2_open, kernel_code, operator_code,
+                    w = offset_sum(phase(s[j], s[k], dx), dt_ + dk, dx, r2_open, kernel, operator_code,
                                    h, fscale, eta2, buf)
                     if w != 0.0:
                         ft += w * (u[j] - seen_velocity(wall_code, u[k], dk, u[j], dt_, uw_top))

@@ -86,14 +86,17 @@ def neighbour_pairs(nf, sx, sy, xmin, ymin, wx, wy, ncx, ncy, L, r2_open):
 
 
 @njit(error_model="numpy")
-def kernel_sums(nf, start, dxs, dys, kernel_code, h, wscale):
-    r""":math:`\sum_b W(r_{ab}, h)` over the pair list plus the self term W(0, h); ``wscale`` = sigma_2 / h^2."""
+def kernel_sums(nf, start, dxs, dys, kernel, h, wscale):
+    r""":math:`\sum_b W(r_{ab}, h)` over the pair list plus the self term W(0, h); ``wscale`` = sigma_2 / h^2.
+
+    `kernel` is the kernel's ``KernelRecord``.
+    """
     out = np.empty(nf)
-    w0 = wscale * shape(kernel_code, 0.0)
+    w0 = wscale * shape(kernel, 0.0)
     for a in range(nf):
         s = 0.0
         for k in range(start[a], start[a + 1]):
-            s += shape(kernel_code, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
+            s += shape(kernel, math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k]) / h)
         out[a] = w0 + wscale * s
     return out
 
@@ -183,7 +186,7 @@ def laplacian_matrix(nf, fy, parent, sd, kind, svol, pairs, B, pair, walls):
 
 
 @njit(error_model="numpy")
-def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kernel_code, h, fscale, vol, beta, max_step, L, B):
+def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kernel, h, fscale, vol, beta, max_step, L, B):
     r"""One particle-shifting step :math:`\delta\mathbf r_a = -\beta h^2\nabla C_a` in place.
 
     :math:`\nabla C_a = \sum_b V\,\nabla_a W_{ab}` with constant volume ``vol``
@@ -197,7 +200,7 @@ def shifting_step(nf, fx, fy, start, nbr, dxs, dys, kernel_code, h, fscale, vol,
     for a in range(nf):
         for k in range(start[a], start[a + 1]):
             r = math.sqrt(dxs[k] * dxs[k] + dys[k] * dys[k])
-            f = fscale * shape_derivative_over_q(kernel_code, r / h)          # (1/r) dW/dr
+            f = fscale * shape_derivative_over_q(kernel, r / h)          # (1/r) dW/dr
             gx[a] += vol * f * dxs[k]
             gy[a] += vol * f * dys[k]
     most = 0.0

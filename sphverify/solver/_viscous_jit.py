@@ -48,9 +48,11 @@ _G0, _G1 = Gaussian.code, Gaussian3.code
 
 
 @njit(error_model="numpy")
-def is_gaussian(kernel_code):
-    """True for the Gaussian kernels (codes 0, 1), whose loops take :func:`gaussian_pair_weight`."""
-    return kernel_code == _G0 or kernel_code == _G1
+def is_gaussian(kernel):
+    """True for the built-in Gaussian kernels (codes 0, 1 of the record `kernel`), whose loops take
+    :func:`gaussian_pair_weight`."""
+    code = kernel.code
+    return code == _G0 or code == _G1
 
 
 @njit(error_model="numpy")
@@ -60,16 +62,19 @@ def radial_weight(operator_code, dxp, r2, eta2):
 
 
 @njit(error_model="numpy")
-def pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2):
-    """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0; fscale = sigma_2 / h^4."""
-    return (fscale * shape_derivative_over_q(kernel_code, math.sqrt(r2) / h)
+def pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2):
+    """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0; fscale = sigma_2 / h^4.
+
+    `kernel` is the kernel's ``KernelRecord``.
+    """
+    return (fscale * shape_derivative_over_q(kernel, math.sqrt(r2) / h)
             * radial_weight(operator_code, dxp, r2, eta2))
 
 
 @njit(error_model="numpy")
 def pair_weight_of(pair, dxp, r2):
     """:func:`pair_weight` with the fields of a ``_records.PairModel`` (loops outside the hot path)."""
-    return pair_weight(pair.kernel_code, pair.operator_code, dxp, r2, pair.h, pair.scale, pair.eta2)
+    return pair_weight(pair.kernel, pair.operator_code, dxp, r2, pair.h, pair.scale, pair.eta2)
 
 
 @njit(error_model="numpy")
@@ -96,7 +101,7 @@ def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, geometry, pair, wa
     Returns nothing.
     """
     ncx, ncy, L, B, vol = geometry.ncx, geometry.ncy, geometry.L, geometry.B, geometry.volume
-    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    kernel, operator_code, h, fscale = pair.kernel, pair.operator_code, pair.h, pair.scale
     c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
     wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     for c0 in range(ncx * ncy):
@@ -124,7 +129,7 @@ def laplacian_sources(nf, sx, sy, su, sd, kind, order, start, geometry, pair, wa
                         r2 = dxp * dxp + dyp * dyp
                         if r2 >= r2_open:
                             continue
-                        w = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2)
+                        w = pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2)
                         k = kind[q]
                         if k == FLUID:
                             acc += w * (ua - su[q])
@@ -159,7 +164,7 @@ def partial_sums(buf, n):
 
 
 @njit(error_model="numpy")
-def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel_code, operator_code, h, inv_h2, r2_open, fscale,
+def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel, operator_code, h, inv_h2, r2_open, fscale,
                       eta2, buf):
     """Sum over the buffered candidates j0 <= j < nb of d = w_aj (u_a - u_j); each d is also subtracted from BA[j].
 
@@ -168,7 +173,7 @@ def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel_code, operator_
     the support are computed and masked out) that LLVM vectorises; the other
     kernels a scalar loop calling :func:`pair_weight`.
     """
-    if is_gaussian(kernel_code):
+    if is_gaussian(kernel):
         plain = operator_code == MVT and eta2 == 0.0
         k0 = j0 // BLOCK_PAD * BLOCK_PAD
         for k in range(k0, nb):
@@ -187,20 +192,20 @@ def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel_code, operator_
         dyp = ya - BY[j]
         r2 = dxp * dxp + dyp * dyp
         if not r2 >= r2_open:          # as the reference loop: a NaN r2 reaches the sum
-            d = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2) * (ua - BU[j])
+            d = pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2) * (ua - BU[j])
             s += d
             BA[j] -= d
     return s
 
 
 @njit(error_model="numpy")
-def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kernel_code, operator_code, h, inv_h2, r2_open, fscale,
+def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kernel, operator_code, h, inv_h2, r2_open, fscale,
                      eta2, wall_code, B, uw_bottom, uw_top, buf, buf2):
     """One-sided sums over the buffered wall sources 0 <= j < nb of w_aj (u_a - seen u_j): (bottom, top).
 
     As :func:`_fluid_candidates`: a branch-free vectorisable loop for the Gaussian kernels.
     """
-    if is_gaussian(kernel_code):
+    if is_gaussian(kernel):
         plain = operator_code == MVT and eta2 == 0.0
         for k in range(nb):
             j = uint64(k)
@@ -222,7 +227,7 @@ def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kernel_code, operator_c
         dyp = ya - BY[j]
         r2 = dxp * dxp + dyp * dyp
         if not r2 >= r2_open:
-            w = pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, eta2)
+            w = pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2)
             if BK[j] == BOTTOM:
                 fb += w * (ua - seen_velocity(wall_code, BU[j], BD[j], ua, ya, uw_bottom))
             else:
@@ -283,7 +288,7 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
     WY, WD, WK, wstart = nbr.wall_y, nbr.wall_depth, nbr.wall_kind, nbr.wall_start
     ncx, ncy, m = nbr.ncx, nbr.ncy, STRIP_M
     B, vol = geometry.B, geometry.volume
-    kernel_code, operator_code, h, fscale = pair.kernel_code, pair.operator_code, pair.h, pair.scale
+    kernel, operator_code, h, fscale = pair.kernel, pair.operator_code, pair.h, pair.scale
     c, eta2, r2_open = pair.prefactor, pair.eta2, pair.r2_open
     wall_code, uw_bottom, uw_top = walls.wall_code, walls.uw_bottom, walls.uw_top
     ne = ncx + 2 * m
@@ -357,7 +362,7 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
                 xa = X[p]
                 ya = Y[p]
                 ua = U[p]
-                s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kernel_code, operator_code, h,
+                s = _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, p - p0 + 1, nbp, kernel, operator_code, h,
                                       inv_h2, r2_open, fscale, eta2, buf)
                 work[2] += nb - (p - p0 + 1)
                 fb = 0.0
@@ -365,7 +370,7 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
                 if nw > 0 and not (skip_far_walls and reaches_no_wall(ya, B, r2_open)):
                     work[0] += 1
                     work[1] += nwp
-                    fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kernel_code, operator_code,
+                    fb, ft = _wall_candidates(xa, ya, ua, WBX, WBY, WBU, WBD, WBK, nwp, kernel, operator_code,
                                               h, inv_h2, r2_open, fscale, eta2, wall_code, B, uw_bottom, uw_top,
                                               buf, buf2)
                 acc_e[p] += s + (fb + ft)

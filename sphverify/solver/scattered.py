@@ -113,7 +113,7 @@ class ScatteredChannel:
         self.pairs = PairList(*neighbour_pairs(nf, sx, sy, g.xmin, g.ymin, g.wx, g.wy, g.ncx, g.ncy, g.L,
                                                lat.r2_open))
         self.start, self.nbr, self.dxs, self.dys = self.pairs
-        self.kernel_sum = kernel_sums(nf, self.start, self.dxs, self.dys, ch.kernel.code, lat.h,
+        self.kernel_sum = kernel_sums(nf, self.start, self.dxs, self.dys, ch.kernel.record, lat.h,
                                       ch.kernel.norm(2) / lat.h**2)
         if volumes == "kernel-sum":
             vf = 1.0 / self.kernel_sum

@@ -40,7 +40,7 @@ def _min_image(dxp, period):
 
 
 @njit(error_model="numpy")
-def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kcode, ocode, h, fscale, c, eta2,
+def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kernel, ocode, h, fscale, c, eta2,
                  r2_cut, r2_max, radius, Uw, wall_y, out):
     """out[t] = (L u) at the target (tx, ty, tu)[t] from the sources s (see the module docstring).
 
@@ -48,7 +48,8 @@ def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kcode
     or fixed wall particle) at depth ``sd`` carrying ``su`` (the mirrored fluid velocity, or
     the wall particle's). A fluid source at the target's own position is the target itself.
     ``wall_y`` is the wall plane (0 for the protocol; shifted when an effective wall position
-    is fitted): the Takeda slope is (u_a - Uw) / (y_a - wall_y). Returns nothing.
+    is fitted): the Takeda slope is (u_a - Uw) / (y_a - wall_y). `kernel` is the kernel's
+    ``KernelRecord``. Returns nothing.
     """
     window = radius * (1.0 + 1e-9)
     for t in range(tx.size):
@@ -65,5 +66,5 @@ def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, kcode
             r2 = dxp * dxp + dyp * dyp
             if r2 < r2_cut and r2 > 0.0:
                 ub = su[b] if skind[b] == 0 else mirror_rule(wall_code, su[b], sd[b], Uw, m)
-                acc += sv[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
+                acc += sv[b] * pair_weight(kernel, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
         out[t] = c * acc

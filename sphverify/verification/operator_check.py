@@ -127,7 +127,7 @@ def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targ
     f = case.fluid
     laplacian_at(f.x[targets], f.y[targets], f.u[targets], *src.get(_SOURCE_SET[wall], wall_y),
                  0.0 if case.period is None else float(case.period), _wall_code(wall),
-                 case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
+                 case.kernel.record, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
                  r2_cut, r2_open, radius, case.Uw, wall_y, out)
     return out
 

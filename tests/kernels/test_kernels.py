@@ -129,8 +129,9 @@ def test_kernel_rejects_bad_dimension_and_id():
 
 
 def test_code_dispatch_reaches_each_kernels_own_shape_functions():
-    from sphverify.kernels._jit import shape_derivative_over_q, shape
+    from sphverify.kernels._jit import shape, shape_derivative, shape_derivative_over_q
 
     for k in KERNELS:
         for q in (0.0, 0.3, 1.0, 1.7, 2.5, 2.99, 3.5):
-            assert shape(k.code, q) == k._w(q) and shape_derivative_over_q(k.code, q) == k._dw_over_q(q), (k.id, q)
+            assert (shape(k.record, q) == k._w(q) and shape_derivative(k.record, q) == k._dw(q)
+                    and shape_derivative_over_q(k.record, q) == k._dw_over_q(q)), (k.id, q)

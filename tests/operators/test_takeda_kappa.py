@@ -179,7 +179,7 @@ def test_any_field_and_wall_velocity(op):
 
 # --------------------------------------------------------------------------- discrete image sum
 @njit(error_model="numpy")
-def _image_sum(kernel_code, operator_code, h, dx, da, fscale, c, reach):
+def _image_sum(kernel, operator_code, h, dx, da, fscale, c, reach):
     """c V sum over the imaginary particles of a fluid particle at da of (1 + d_img/da) w.
 
     Images of the lattice rows (j + 1/2) dx at x-offsets m dx, with the solver's
@@ -198,7 +198,7 @@ def _image_sum(kernel_code, operator_code, h, dx, da, fscale, c, reach):
             dxp = m * dx
             r2 = dxp * dxp + dy * dy
             if r2 < r2_open:
-                acc += pair_weight(kernel_code, operator_code, dxp, r2, h, fscale, 0.0) * (1.0 + dimg / da)
+                acc += pair_weight(kernel, operator_code, dxp, r2, h, fscale, 0.0) * (1.0 + dimg / da)
         j += 1
     return c * dx * dx * acc
 
@@ -207,7 +207,7 @@ def _discrete(op, kern, h, dx, da):
     o = sphverify.OPERATORS.resolve(op)
     k = sphverify.KERNELS.resolve(kern)
     reach = (k.support if math.isfinite(k.support) else UNBOUNDED_CUTOFF) * h
-    return _image_sum(k.code, o.code, h, dx, da, k.norm(2) / h**4, o.prefactor(2), reach)
+    return _image_sum(k.record, o.code, h, dx, da, k.norm(2) / h**4, o.prefactor(2), reach)
 
 
 def _check_near_kappa(rows, y, bottom, top):

@@ -69,7 +69,7 @@ def test_gaussian_block_weight_is_the_kernels_shape_derivative_over_q(kernel):
     k = KERNELS.resolve(kernel)
     q = np.linspace(1e-3, 2.999, 20_001)
     sq = np.array([gaussian_dw_over_q_sq(v * v) for v in q])
-    ref = np.array([shape_derivative_over_q(k.code, v) for v in q])
+    ref = np.array([shape_derivative_over_q(k.record, v) for v in q])
     np.testing.assert_allclose(sq, ref, rtol=1e-15, atol=0)
 
 
@@ -88,7 +88,7 @@ def test_gaussian_pair_weight_matches_pair_weight(operator_code, eta2, plain):
     keep = (r2 < 0.09 * (1 - 1e-10)) & (r2 > 0)
     for a, b in zip(dxp[keep], r2[keep]):
         fast = gaussian_pair_weight(operator_code, a, b, 1.0 / (h * h), fscale, eta2, plain)
-        ref = pair_weight(1, operator_code, a, b, h, fscale, eta2)
+        ref = pair_weight(KERNELS.resolve("gaussian3").record, operator_code, a, b, h, fscale, eta2)
         assert fast == pytest.approx(ref, rel=1e-14, abs=0)
 
 
