@@ -6,6 +6,12 @@
 kernels (codes 0..5) call their own compiled formulas, in the kernel modules; a tabulated
 kernel (code ``TABULATED``) evaluates its piecewise Chebyshev tables (:func:`tabulated`).
 Every record has one numba type: one compiled copy serves every kernel.
+
+The dispatchers, the table lookups and ``solver._viscous_jit.pair_weight`` are inlined at
+numba's IR level (``inline="always"``): a call that takes the record (which holds arrays)
+increfs and decrefs every array on each call, which made the built-in kernels' scalar pair
+loops several times slower; inlined, numba's reference-count pruning removes those pairs and
+the built-in kernels run as fast as with an integer code (measured: README, issue 12 item 2).
 """
 import numpy as np
 from .._jit import njit
@@ -28,7 +34,7 @@ def map_scalar(fn, q):
     return out
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def tabulated(kernel, table, q):
     """The piecewise Chebyshev series of `table` (one of the record's tables) at q; 0 for q >= support.
 
@@ -61,7 +67,7 @@ def _by_code(attr, table):
     """A compiled ``fn(kernel, q)``: the kernel class attribute `attr` of the built-in code, else `table`."""
     f0, f1, f2, f3, f4, f5 = (getattr(cls, attr) for cls in _IN_CODE_ORDER)
 
-    @njit(error_model="numpy")
+    @njit(error_model="numpy", inline="always")
     def by_code(kernel, q):
         code = kernel.code
         if code == 0:
@@ -81,17 +87,17 @@ def _by_code(attr, table):
     return by_code
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _table_w(kernel, q):
     return tabulated(kernel, kernel.w, q)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _table_dw(kernel, q):
     return tabulated(kernel, kernel.dw, q)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _table_dw_over_q(kernel, q):
     return tabulated(kernel, kernel.dw_over_q, q)
 

@@ -61,11 +61,12 @@ def radial_weight(operator_code, dxp, r2, eta2):
     return direction_weight(operator_code, dxp / math.sqrt(r2)) * (r2 / (r2 + eta2))
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def pair_weight(kernel, operator_code, dxp, r2, h, fscale, eta2):
     """g(e) (1/r) dW/dr r^2/(r^2 + eta2) of one pair at separation (dxp, .), r2 > 0; fscale = sigma_2 / h^4.
 
-    `kernel` is the kernel's ``KernelRecord``.
+    `kernel` is the kernel's ``KernelRecord``. Inlined (``inline="always"``, see ``kernels._jit``),
+    so that passing the record costs the pair loops nothing.
     """
     return (fscale * shape_derivative_over_q(kernel, math.sqrt(r2) / h)
             * radial_weight(operator_code, dxp, r2, eta2))
