@@ -20,10 +20,12 @@ and checked the same way; `dw` is also checked to be the derivative of w.
 Without `dw` the derivative is the exact derivative of each panel's interpolant of w
 (the Chebyshev series differentiated term by term), and w'/q on the panel at q = 0 is
 that derivative divided by q as a polynomial (exact division after removing w'(0), which
-must vanish). Its accuracy is that of spectral differentiation: about 1e-13 to 1e-12 of
-max|w'| for smooth pieces (tests/kernels/test_custom.py measures it for the Wendland C2
-and the Gaussian against their closed-form derivatives and against finite differences).
-Give `dw` when you need w' to the last digits.
+must vanish). Its accuracy is that of spectral differentiation (round-off in w's
+coefficients, amplified by the degree squared over the panel width): w' to about 1e-11 of
+max|w'|, w'/q to about 1e-11 of |w''(0)| beyond the first panel (q >= 0.25) and 1e-9 on it
+(the division by q amplifies the error of w' near 0); tests/kernels/test_custom.py measures
+it for the Wendland C2 and the Gaussian against their closed-form derivatives and against
+finite differences. Give `dw` when you need w' and w'/q to 1e-13.
 
 Normalisation. Without `norm`, :math:`\sigma_d = 1 / \int_{R^d} w(|x|)\,dx` with
 :math:`\int_{R^d} w = c_d \int_0^{S} w(q)\,q^{d-1}\,dq`, :math:`c_1 = 2, c_2 = 2\pi,
@@ -344,7 +346,7 @@ def custom(w, support, *, dw=None, norm=None, breakpoints=(), id="custom", label
         S jumps there.
     dw : callable, optional
         w'(q), as `w`. Without it, w' is the derivative of the table of w (see the module notes:
-        about 1e-13 to 1e-12 of max|w'|).
+        about 1e-11 of max|w'|, w'/q 1e-9 near q = 0).
     norm : float or dict, optional
         sigma_d: a number is sigma_2 (2-D only), a dict maps dims (1, 2, 3) to sigma_d; a kernel
         with a given `norm` has only those dims. Default: sigma_d = 1 / (integral of w over

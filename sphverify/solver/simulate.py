@@ -273,7 +273,8 @@ def simulate(scene, wall, operator, *, kernel="gaussian3", h=0.05, dx_over_h=0.5
     operator : {"mvt", "mcgvt"} or Operator
         The discrete viscous operator.
     kernel : str or Kernel
-        Any kernel id of ``KERNELS`` (default ``gaussian3``, support 3h).
+        Any kernel id of ``KERNELS`` (default ``gaussian3``, support 3h) or a ``Kernel``, also
+        your own (``sphverify.kernels.custom``).
     h : float
         Smoothing length, > 0 (in units of B).
     dx_over_h : float

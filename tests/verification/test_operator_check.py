@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from sphverify.errors import InputError
+from sphverify.kernels import custom
 from sphverify.verification.operator_case import operator_case
 from sphverify.verification.operator_check import (MATCH_TOL, MODELS, REFERENCE_WALLS, OperatorAssertionError,
                                                    OperatorError, ReferenceOperator, verify_operator)
@@ -29,9 +30,16 @@ def _expected_class(wall, op):
     return {_label(wall, op)}
 
 
-@pytest.mark.parametrize("kernel", ["wendland-c2", "gaussian"])
+#: The second kernel of the recognition test: a user kernel (``sphverify.kernels.custom``), PySPH's
+#: Gaussian cut at 3h and normalised as PySPH does (1/(pi h^2), not renormalised for the cut).
+PYSPH_GAUSSIAN = custom(lambda q: np.exp(-q * q), 3.0, dw=lambda q: -2.0 * q * np.exp(-q * q), norm=1.0 / math.pi,
+                        id="pysph-gaussian")
+
+
+@pytest.mark.parametrize("kernel", ["wendland-c2", PYSPH_GAUSSIAN], ids=["wendland-c2", "custom-pysph-gaussian"])
 @pytest.mark.parametrize("periodic", [False, True])
 def test_every_reference_is_recognised_as_itself(kernel, periodic):
+    """Every wall x operator, a built-in and a custom kernel, open and periodic strips."""
     for wall, op in MODELS:
         rep = verify_operator(ReferenceOperator(wall, op, probes_only=True), kernel=kernel, periodic=periodic,
                               Uw=0.5)
