@@ -7,13 +7,15 @@ kernels (codes 0..5) call their own compiled formulas, in the kernel modules; a 
 kernel (code ``TABULATED``) evaluates its piecewise Chebyshev tables (:func:`tabulated`).
 Every record has one numba type: one compiled copy serves every kernel.
 
-The dispatchers, the table lookups and ``solver._viscous_jit.pair_weight`` are inlined at
+The dispatchers, the table lookups, ``solver._viscous_jit.pair_weight`` and the candidate
+loops of the halved particle loop are inlined at
 numba's IR level (``inline="always"``): a call that takes the record (which holds arrays)
 increfs and decrefs every array on each call, which made the built-in kernels' scalar pair
 loops several times slower; inlined, numba's reference-count pruning removes those pairs and
 the built-in kernels run as fast as with an integer code (one particle-solver evaluation at
-h = 0.02, minimum of ~680 runs, this code / the integer code: 0.65-1.05 for gaussian3,
-wendland-c2 and quintic-spline, the two measured side by side under the same load).
+h = 0.02, minimum of ~300 runs, this code / the integer code, run side by side under the
+same load: 0.99-1.03 for gaussian3, <= 1 for wendland-c2 and quintic-spline; without the
+inlined candidate loops gaussian3 was 1.2x slower).
 """
 import numpy as np
 from .._jit import njit

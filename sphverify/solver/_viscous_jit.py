@@ -164,7 +164,7 @@ def partial_sums(buf, n):
     return s
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel, operator_code, h, inv_h2, r2_open, fscale,
                       eta2, buf):
     """Sum over the buffered candidates j0 <= j < nb of d = w_aj (u_a - u_j); each d is also subtracted from BA[j].
@@ -172,7 +172,8 @@ def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel, operator_code,
     The Gaussian kernels take a branch-free loop from the multiple of BLOCK_PAD
     below j0 to nb (a multiple of BLOCK_PAD; candidates before j0 and beyond
     the support are computed and masked out) that LLVM vectorises; the other
-    kernels a scalar loop calling :func:`pair_weight`.
+    kernels a scalar loop calling :func:`pair_weight`. Inlined into its caller, so that the
+    kernel record it takes is not reference-counted per particle (``kernels._jit``).
     """
     if is_gaussian(kernel):
         plain = operator_code == MVT and eta2 == 0.0
@@ -199,7 +200,7 @@ def _fluid_candidates(xa, ya, ua, BX, BY, BU, BA, j0, nb, kernel, operator_code,
     return s
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _wall_candidates(xa, ya, ua, BX, BY, BU, BD, BK, nb, kernel, operator_code, h, inv_h2, r2_open, fscale,
                      eta2, wall_code, B, uw_bottom, uw_top, buf, buf2):
     """One-sided sums over the buffered wall sources 0 <= j < nb of w_aj (u_a - seen u_j): (bottom, top).
