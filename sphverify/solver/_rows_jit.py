@@ -27,7 +27,7 @@ from ._viscous_jit import gaussian_pair_weight, is_gaussian, pair_weight, partia
 from ._walls_jit import seen_velocity
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def offset_sum(delta, dy, dx, r2_open, kernel, operator_code, h, fscale, eta2, buf):
     r""":math:`S(\delta, \Delta y) = \sum_m w(m\,dx + \delta, \Delta y)` over the pairs with r^2 < r2_open.
 
@@ -35,7 +35,8 @@ def offset_sum(delta, dy, dx, r2_open, kernel, operator_code, h, fscale, eta2, b
     disc's, widened by one on each side so that the r^2 test alone decides the
     edge pairs, as in the particle solver; ``buf`` (at least ``buf.size`` =
     2 ceil(reach/dx) + 4 long) holds the terms, so that the loop over m is a
-    vectorisable map and the sum is taken afterwards in four partial sums.
+    vectorisable map and the sum is taken afterwards in four partial sums. Inlined, so that the
+    kernel record it takes is not reference-counted per row pair (``kernels._jit``).
     """
     dy2 = dy * dy
     if dy2 >= r2_open:
