@@ -49,7 +49,7 @@ def _arc_moments(c, s, lo, hi, h, wq, field, xa, wa, out):
 @njit(error_model="numpy")
 def half_plane_moments(c, h, kernel, field, radial, angular):
     """(m0, m1, m2, b0, b1, m_xx) of the point (0, c) over y' > 0 (module docstring; m_xx of p_x = x'/h), half x' > 0."""
-    kernel_code, radius_q, breaks_q = kernel.kernel_code, kernel.radius_q, kernel.breaks_q
+    record, radius_q, breaks_q = kernel.record, kernel.radius_q, kernel.breaks_q
     xr, wr = radial
     xa, wa = angular
     out = np.zeros(6)
@@ -62,7 +62,7 @@ def half_plane_moments(c, h, kernel, field, radial, angular):
             if b > a:
                 for i in range(xr.size):
                     s = a + 0.5 * (b - a) * (xr[i] + 1.0)
-                    wq = 0.5 * (b - a) * wr[i] * s * shape(kernel_code, s / h)
+                    wq = 0.5 * (b - a) * wr[i] * s * shape(record, s / h)
                     _arc_moments(c, s, -hp, hp, h, wq, field, xa, wa, out)
                 a = b
     if a0 >= R:
@@ -78,7 +78,7 @@ def half_plane_moments(c, h, kernel, field, radial, angular):
                 s = math.sqrt(a0 * a0 + t * t)
                 lo = -math.atan2(c, t)          # sin(theta) > -c / s
                 # s ds = t dt
-                wq = 0.5 * (b - a) * wr[i] * t * shape(kernel_code, s / h)
+                wq = 0.5 * (b - a) * wr[i] * t * shape(record, s / h)
                 _arc_moments(c, s, lo, hp, h, wq, field, xa, wa, out)
             a = b
     return out

@@ -45,7 +45,7 @@ def _min_image(dxp, period):
 
 
 @njit(error_model="numpy")
-def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, wall_param, kcode, ocode, h, fscale, c,
+def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, wall_param, kernel, ocode, h, fscale, c,
                  eta2, r2_cut, r2_max, radius, Uw, wall_y, out):
     """out[t] = (L u) at the target (tx, ty, tu)[t] from the sources s (see the module docstring).
 
@@ -54,7 +54,7 @@ def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, wall_
     the wall particle's). A fluid source at the target's own position is the target itself.
     ``wall_y`` is the wall plane (0 for the protocol; shifted when an effective wall position
     is fitted): the Takeda slope is (u_a - Uw) / (y_a - wall_y). ``wall_param`` is the wall's
-    ``param`` (Morris's beta_max). Returns nothing.
+    ``param`` (Morris's beta_max), `kernel` the kernel's ``KernelRecord``. Returns nothing.
     """
     window = radius * (1.0 + 1e-9)
     for t in range(tx.size):
@@ -76,5 +76,5 @@ def laplacian_at(tx, ty, tu, sx, sy, su, sd, sv, skind, period, wall_code, wall_
                     ub = mirror_rule(wall_code, morris_factor(wall_param, sd[b], ya - wall_y), sd[b], Uw, m)
                 else:
                     ub = mirror_rule(wall_code, su[b], sd[b], Uw, m)
-                acc += sv[b] * pair_weight(kcode, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
+                acc += sv[b] * pair_weight(kernel, ocode, dxp, min(r2, r2_max), h, fscale, eta2) * (ua - ub)
         out[t] = c * acc

@@ -139,7 +139,7 @@ class _Sources:
             radius = case.radius
             r2 = radius * radius * (1.0 + EDGE_RTOL if edges else 1.0 - EDGE_RTOL)
             out = np.empty(int(wl.sum()))
-            seen_values(code, sx[wl], sy[wl], sx[fl], sy[fl], su[fl], sv[fl], case.kernel.code, case.h,
+            seen_values(code, sx[wl], sy[wl], sx[fl], sy[fl], su[fl], sv[fl], case.kernel.record, case.h,
                         case.kernel.norm(2) / case.h**2, r2, radius,
                         0.0 if case.period is None else float(case.period), 0.0, out)
             su = su.copy()
@@ -163,7 +163,7 @@ def _reference(case: OperatorCase, src: _Sources, wall: str, operator: str, targ
     sources = src.seen(wid, code, edges) if table else src.get(_SOURCE_SET[wid], wall_y)
     laplacian_at(f.x[targets], f.y[targets], f.u[targets], *sources,
                  0.0 if case.period is None else float(case.period), code, param,
-                 case.kernel.code, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
+                 case.kernel.record, op.code, h, case.kernel.norm(2) / h**4, op.prefactor(2), eta2 * h * h,
                  r2_cut, r2_open, radius, case.Uw, wall_y, out)
     return out
 

@@ -21,11 +21,12 @@ from . import _jit as wj
 
 
 @njit(error_model="numpy")
-def seen_values(wall_code, wx, wy, fx, fy, fu, fv, kernel_code, h, wscale, r2_cut, radius, period, wall_y, out):
+def seen_values(wall_code, wx, wy, fx, fy, fu, fv, kernel, h, wscale, r2_cut, radius, period, wall_y, out):
     """out[k] = the seen value u~ of wall particle k (``wx``, ``wy``) from the fluid (``fx``, ``fy``, ``fu``, ``fv``).
 
     The fluid comes sorted by y; `wscale` = sigma_2 / h^2 (W = wscale w(r/h)); `period` > 0 wraps x
-    (minimum image). `wall_code` is ``walls._jit.ADAMI`` or ``MARRONE``.
+    (minimum image). `wall_code` is ``walls._jit.ADAMI`` or ``MARRONE``; `kernel` the kernel's
+    ``KernelRecord``.
     """
     window = radius * (1.0 + 1e-9)
     for k in range(wx.size):
@@ -42,7 +43,7 @@ def seen_values(wall_code, wx, wy, fx, fy, fu, fv, kernel_code, h, wscale, r2_cu
             dyp = fy[f] - ym
             r2 = dxp * dxp + dyp * dyp
             if r2 < r2_cut:
-                W = wscale * shape(kernel_code, math.sqrt(r2) / h)
+                W = wscale * shape(kernel, math.sqrt(r2) / h)
                 if wall_code == wj.ADAMI:
                     num += fu[f] * W
                     den += W
