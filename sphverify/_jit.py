@@ -231,7 +231,9 @@ def _stable(value):
     if isinstance(value, _dispatcher.Dispatcher):
         if not _is_ours(value.py_func):
             raise _Uncachable(value)
-        return ("dispatcher", value.py_func.__module__, value.py_func.__qualname__)
+        # closures of one factory share module and qualname: their cells tell them apart
+        cells = tuple(c.cell_contents for c in value.py_func.__closure__ or ())
+        return ("dispatcher", value.py_func.__module__, value.py_func.__qualname__, _stable(cells))
     if isinstance(value, tuple):
         return tuple(_stable(v) for v in value)
     return value

@@ -216,3 +216,14 @@ def test_creating_a_keyed_directory_prunes_long_unused_ones(tmp_path):
     left = {p.name for p in tmp_path.iterdir()}
     assert stale.name not in left and not any(p.name in left for p in idle)
     assert {p.name for p in recent} | {new.name, unmarked.name} == left
+
+
+def test_closures_of_one_factory_are_keyed_apart():
+    """``kernels._jit`` builds w, w' and w'/q dispatchers from one factory (same module and
+    qualname); passed as arguments (``map_kernel(fn, ...)``) they must not share a cache entry,
+    or a second process would run w where w' was asked for."""
+    from sphverify import _jit
+    from sphverify.kernels import _jit as kj
+
+    keys = {_jit._stable(f) for f in (kj.shape, kj.shape_derivative, kj.shape_derivative_over_q)}
+    assert len(keys) == 3

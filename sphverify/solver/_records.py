@@ -10,9 +10,12 @@ from collections import namedtuple
 
 import numpy as np
 
+from .._jit import njit
+from ..kernels._records import KernelRecord
+
 __all__ = ["PairModel", "ChannelGeometry", "WallState", "FixedParticles", "Neighbours", "Plan",
            "TimeStep", "StopRule", "PairList", "Tile", "WallTile", "STATS", "pair_model", "channel_geometry",
-           "wall_state", "fixed_particles", "time_step", "stop_rule", "new_stats"]
+           "wall_state", "fixed_particles", "time_step", "stop_rule", "new_stats", "pair_fields", "pair_from_fields"]
 
 #: What the pair weight of one operator and kernel needs: the kernel's ``record``
 #: (``kernels._records.KernelRecord``), the operator's private code, the smoothing length,
@@ -173,3 +176,19 @@ def stop_rule(max_steps, e0, tol, nc) -> StopRule:
 def new_stats() -> np.ndarray:
     """Zeroed counters: a 0-d array of dtype :data:`STATS` (read ``stats["builds"]``)."""
     return np.zeros((), dtype=STATS)
+
+
+@njit(error_model="numpy", inline="always")
+def pair_fields(pair):
+    """`pair` (a ``PairModel``) as one flat tuple: a parallel loop's body cannot take a record
+    nested in a record (the kernel's ``KernelRecord`` in the pair model); see :func:`pair_from_fields`."""
+    k = pair.kernel
+    return (k.code, k.support, k.edges, k.first, k.count, k.inv_width, k.w, k.dw, k.dw_over_q,
+            pair.operator_code, pair.h, pair.scale, pair.prefactor, pair.eta2, pair.r2_open)
+
+
+@njit(error_model="numpy", inline="always")
+def pair_from_fields(f):
+    """The ``PairModel`` of :func:`pair_fields`' tuple `f` (rebuilt inside a parallel loop's body)."""
+    return PairModel(KernelRecord(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8]),
+                     f[9], f[10], f[11], f[12], f[13], f[14])

@@ -32,6 +32,7 @@ from numba import prange
 from .._jit import njit
 from ..kernels._jit import shape, shape_derivative_over_q
 from ._neighbours_jit import sort_into_cells, wrapped_cell
+from ._records import pair_fields, pair_from_fields
 from ._viscous_jit import pair_weight_of
 from ._threads import THREADING_LAYER  # noqa: F401  (sets numba's threading layer before any parallel run)
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
@@ -125,14 +126,16 @@ def laplacian_pairs(nf, fy, su, sd, kind, svol, pairs, B, pair, walls, out):
     """
     start, nbr, dxs, dys = pairs.start, pairs.source, pairs.dx, pairs.dy
     c, wall_code, uw_bottom, uw_top = pair.prefactor, walls.wall_code, walls.uw_bottom, walls.uw_top
+    fields = pair_fields(pair)          # rebuilt in the body: it cannot take the nested record
     for a in prange(nf):
+        pair_a = pair_from_fields(fields)
         ua = su[a]
         ya = fy[a]
         acc = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             r2 = dxs[k] * dxs[k] + dys[k] * dys[k]
-            w = svol[b] * pair_weight_of(pair, dxs[k], r2)
+            w = svol[b] * pair_weight_of(pair_a, dxs[k], r2)
             kb = kind[b]
             if kb == FLUID:
                 acc += w * (ua - su[b])

@@ -27,7 +27,7 @@ from ..kernels._jit import shape_derivative_over_q
 from ..kernels.gaussian import Gaussian, Gaussian3, gaussian_dw_over_q_sq
 from ..operators._jit import MVT, direction_weight
 from ._neighbours_jit import wrapped_cell
-from ._records import Tile, WallTile
+from ._records import Tile, WallTile, pair_fields, pair_from_fields
 from ._threads import THREADING_LAYER  # noqa: F401  (sets numba's threading layer before any parallel run)
 from ._walls_jit import BOTTOM, FLUID, seen_velocity
 
@@ -454,9 +454,10 @@ def laplacian_halved(nbr, X, U, WX, WU, geometry, pair, walls, out, wall_flux, s
     colours = np.zeros((m + 1, X.size))
     flux = np.zeros((ncy, 2))
     counts = np.zeros((ncy, 3), dtype=np.int64)
+    fields = pair_fields(pair)          # rebuilt in the body: it cannot take the nested record
     for cy0 in prange(ncy):
-        _cell_row(cy0, nbr, X, U, WX, WU, geometry, pair, walls, skip_far_walls, colours[cy0 % (m + 1)], flux[cy0],
-                  counts[cy0], nbuf, nwbuf)
+        _cell_row(cy0, nbr, X, U, WX, WU, geometry, pair_from_fields(fields), walls, skip_far_walls,
+                  colours[cy0 % (m + 1)], flux[cy0], counts[cy0], nbuf, nwbuf)
     acc = np.zeros(nf)
     for k in range(X.size):
         s = colours[0, k]
