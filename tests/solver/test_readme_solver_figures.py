@@ -40,7 +40,7 @@ def test_bulk_bias_figures():
                                          (("mvt", 0.01), eta, 100.0)):
         for h in (0.1, 0.05):
             bias = bulk_laplacian_of_quadratic(Channel("gp-asm", op, "gaussian3", h, 0.5,
-                                                       eta2=eta2_h2 * h * h)) - 1.0
+                                                       eta2=eta2_h2)) - 1.0
             _readme.assert_as_printed(scale * bias, figure, f"bulk bias {op}, eta2 = {eta2_h2}h²")
 
 
