@@ -27,13 +27,16 @@ Only sphverify's own functions are affected: the cache is attached to the dispat
 
 Differences from numba's stock cache (a subclass of its ``Cache``, see ``_PackageCache``):
 
-- closure variables that are compiled functions (the kernel dispatch of ``kernels/_jit``) and
-  arguments that are compiled functions (``kernels/_jit.map_scalar(fn, q)``) enter the index key
-  by the function's module and qualified name instead of numba's pickle of the dispatcher, which
-  holds a per-process random id and would never match in another process (the index would grow
-  by one entry per process). The names are enough because the directory is keyed by the
-  package's sources; a function from outside sphverify passed as an argument is not cached
-  (compiled in every process, as before).
+- closure variables that are compiled functions (the kernel dispatch of ``kernels/_jit``) enter
+  the index key by the function's module, qualified name and own closure (closures of one
+  factory differ by their cells) instead of numba's pickle of the dispatcher, which holds a
+  per-process random id and would never match in another process. The names are enough
+  because the directory is keyed by the package's sources.
+- a function taking a compiled function as an *argument* (``kernels/_jit.map_scalar(fn, q)``)
+  is not cached: a loaded overload of it misses numba's in-memory dispatch, so every call would
+  load it from disk again (milliseconds and a new library each call). It is compiled in every
+  process, as numba does without a cache; the package's own maps (``kernels/_jit.MAPS``) take no
+  function argument.
 - a data file is named by a hash of its index key, not by a counter, and written before the
   index; so two processes that save different signatures of one function at the same time
   (xdist workers, ``reproduce --jobs``, dask) can lose an index entry (compiled again later)
@@ -227,7 +230,9 @@ def _stable(value):
     Raises ``_Uncachable`` for a compiled function from outside the package.
     """
     if isinstance(value, types.Dispatcher):
-        value = value.dispatcher
+        # a compiled function as an *argument*: numba's loaded overload would carry another
+        # dispatcher type than the caller's, miss in memory and be loaded again on every call
+        raise _Uncachable(value)
     if isinstance(value, _dispatcher.Dispatcher):
         if not _is_ours(value.py_func):
             raise _Uncachable(value)

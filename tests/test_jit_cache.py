@@ -220,7 +220,7 @@ def test_creating_a_keyed_directory_prunes_long_unused_ones(tmp_path):
 
 def test_closures_of_one_factory_are_keyed_apart():
     """``kernels._jit`` builds w, w' and w'/q dispatchers from one factory (same module and
-    qualname); passed as arguments (``map_kernel(fn, ...)``) they must not share a cache entry,
+    qualname); as closure cells (``kernels._jit.MAPS``) they must not share a cache entry,
     or a second process would run w where w' was asked for."""
     from sphverify import _jit
     from sphverify.kernels import _jit as kj

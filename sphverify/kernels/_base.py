@@ -90,7 +90,7 @@ class Kernel:
         from . import _jit
 
         qa = np.asarray(q, dtype=float)
-        out = _jit.map_kernel(getattr(_jit, name), self.record, np.ascontiguousarray(qa.ravel()))
+        out = _jit.MAPS[name](self.record, np.ascontiguousarray(qa.ravel()))
         return out.reshape(qa.shape) if qa.ndim else float(out[0])
 
     # ---------------------------------------------------------------- dimensional

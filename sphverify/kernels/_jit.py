@@ -114,10 +114,23 @@ shape_derivative = _by_code("_dw", _table_dw)
 shape_derivative_over_q = _by_code("_dw_over_q", _table_dw_over_q)
 
 
-@njit(error_model="numpy")
-def map_kernel(fn, kernel, q):
-    """``fn(kernel, q[i])`` for every element of the 1-D float array `q` (a new array)."""
-    out = np.empty(q.size)
-    for i in range(q.size):
-        out[i] = fn(kernel, q[i])
-    return out
+def _mapped(fn):
+    """A compiled ``map(kernel, q)``: ``fn(kernel, q[i])`` over the 1-D float array `q` (a new array).
+
+    One compiled map per shape function, not one taking the function as an argument: numba
+    re-dispatches a call with a compiled-function argument on every call (milliseconds each).
+    """
+    @njit(error_model="numpy")
+    def mapped(kernel, q):
+        out = np.empty(q.size)
+        for i in range(q.size):
+            out[i] = fn(kernel, q[i])
+        return out
+
+    return mapped
+
+
+#: ``MAPS[name](kernel, q)``: :data:`shape`, :data:`shape_derivative` or :data:`shape_derivative_over_q`
+#: of the record `kernel` at every element of `q`.
+MAPS = {"shape": _mapped(shape), "shape_derivative": _mapped(shape_derivative),
+        "shape_derivative_over_q": _mapped(shape_derivative_over_q)}
